@@ -36,6 +36,11 @@ fn every_preset_reads_strictly_and_plans_every_stage() {
             assert!(row.metrics.is_some(), "{file}: no {kind:?} path ({:?})", row.problems);
             println!("{file}: {kind:?} {:?} {}", row.status, row.problems.join("; "));
         }
+        // The presets are the paper's figures and lessons: their TEB covers every leg whole at the
+        // default horizon, so its length and travel time are the route's (Table 1's meaning).
+        let coverage = report.stage(StageKind::Teb).unwrap().coverage.unwrap();
+        println!("{file}: TEB covers {:.1} of {:.1} m", coverage.covered_m, coverage.route_m);
+        assert!(coverage.is_whole(), "{file}: {:?}", coverage.describe());
         // The stages that have no limits to break are never reported broken.
         for kind in [StageKind::Search, StageKind::Pruned, StageKind::Spline] {
             assert_eq!(report.stage(kind).unwrap().status, StageStatus::Ok, "{file}: {kind:?}");

@@ -206,3 +206,48 @@ fn the_outer_zone_reaches_the_proposed_path() {
         println!("{name}: risk cost {a:.2} vs {b:.2} without the outer zone; clearance {ca:.2} vs {cb:.2}");
     }
 }
+
+/// The plan's TEB is a receding horizon: a leg longer than `stages.teb_horizon_m` is followed
+/// from its start to the horizon (and driven through it, not stopped at it), the report says how
+/// much is covered, and a horizon of 0 covers the leg whole, ending at rest at the goal.
+#[test]
+fn the_teb_covers_a_long_leg_to_its_horizon_and_says_so() {
+    let grid = OccupancyGrid::new(200, 9).unwrap();
+    let frame = GridFrame::new(0.1, grid.height());
+    let (start, goal) = (Cell::new(2, 4), Cell::new(197, 4));
+    let leg_m = (goal.x - start.x) as f64 * frame.resolution_m;
+    let teb_of = |horizon_m: f64| {
+        let mut cfg = PlannerConfig::default();
+        cfg.stages.teb_horizon_m = horizon_m;
+        let (p, map) = run(&grid, frame, start, goal, &cfg);
+        let report = p.report(&map, frame);
+        let row = report.stage(StageKind::Teb).unwrap().clone();
+        let plan::TebOutcome::Ran(t) = &p.legs[0].teb else { panic!("no TEB: {:?}", row.problems) };
+        (t.clone(), row)
+    };
+    let (part, row) = teb_of(8.0);
+    assert!((part.path_m - leg_m).abs() < 1e-6, "{} vs {leg_m}", part.path_m);
+    assert!((part.covered_m - 8.0).abs() < 1e-6, "{}", part.covered_m);
+    assert!(!part.is_whole());
+    let coverage = row.coverage.unwrap();
+    assert_eq!(coverage.partial_legs, 1);
+    assert!(coverage.describe().unwrap().contains("8.0 m of the route's 19.5 m"), "{:?}", coverage.describe());
+    let first = part.trajectory.points.first().unwrap().pose.pos;
+    let last = part.trajectory.points.last().unwrap();
+    assert!((first - frame.cell_center(start)).length() < 1e-6);
+    // Ends 8 m along the corridor, still moving.
+    assert!((last.pose.pos.x - first.x - 8.0).abs() < 0.05, "{:?}", last.pose.pos);
+    // The last segment's twist (the last pose carries the goal's, which a horizon leaves free).
+    let last_segment = part.trajectory.points[part.trajectory.points.len() - 2].twist;
+    assert!(last_segment.v_mps > 0.1, "slowed to a stop at the horizon: {last_segment:?}");
+    // Every limit holds in the covered part.
+    assert_eq!(row.status, plan::StageStatus::Ok, "{:?}", row.problems);
+
+    let (whole, row) = teb_of(0.0);
+    assert!(whole.is_whole() && row.coverage.unwrap().is_whole());
+    assert!(row.coverage.unwrap().describe().is_none());
+    let end = whole.trajectory.points.last().unwrap();
+    assert!((end.pose.pos - frame.cell_center(goal)).length() < 1e-6, "{:?}", end.pose.pos);
+    assert!(end.twist.v_mps.abs() < 1e-6, "{:?}", end.twist);
+    assert!(whole.trajectory.duration_s() > part.trajectory.duration_s() * 2.0);
+}

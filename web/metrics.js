@@ -40,6 +40,9 @@ export function renderMetrics() {
   const r = state.result;
   body.replaceChildren();
   head.replaceChildren();
+  const note = $('metrics-note');
+  note.hidden = true;
+  note.textContent = '';
   // Plan B and the benchmark readout follow every result shown.
   compareResultShown();
   renderScen();
@@ -60,6 +63,13 @@ export function renderMetrics() {
     if (state.stale) th.append(badge('stale', 'stale', 'This result belongs to an older map or settings'));
     else if (st.feasible === false) th.append(badge('infeasible', 'bad', 'The trajectory breaks a limit or comes closer to an obstacle than min_obstacle_dist'));
     else if (st.stage === 'teb') th.append(badge('feasible', 'good'));
+    if (!state.stale && st.partial) {
+      // A receding horizon: the band covers the legs' first metres only, and says so beside its
+      // figures (the core's words) so its length and time are never read as the route's.
+      th.append(badge('partial', 'partial', st.partial));
+      note.textContent = `TEB ${st.partial}.`;
+      note.hidden = false;
+    }
     hr.append(th);
   }
   head.append(hr);

@@ -47,11 +47,24 @@ pub struct Stages {
     /// # Units
     /// Metres (default 4).
     pub teb_window_m: f64,
+    /// How much of each leg the plan's TEB covers, from the leg's start: a receding horizon, as
+    /// the robot's own local planner looks only so far ahead and re-plans as it drives. A leg
+    /// longer than this is reported as covered in part (its length and travel time are those of
+    /// the covered part, said beside them); 0 covers every leg whole, however long.
+    ///
+    /// # Units
+    /// Metres (default 60: every preset's legs whole, a 1024² maze in tens of milliseconds).
+    pub teb_horizon_m: f64,
+}
+
+impl Stages {
+    /// The longest horizon accepted, metres (beyond it, give 0: the whole leg).
+    pub const MAX_TEB_HORIZON_M: f64 = 1e6;
 }
 
 impl Default for Stages {
     fn default() -> Self {
-        Self { teb: true, teb_window_m: 4.0 }
+        Self { teb: true, teb_window_m: 4.0, teb_horizon_m: 60.0 }
     }
 }
 
@@ -99,6 +112,20 @@ impl PlannerConfig {
                 message: format!(
                     "{} is not usable; give a length in metres between 0.5 and 10000",
                     crate::geom::ShownNumber(self.stages.teb_window_m)
+                ),
+            }
+            .into());
+        }
+        let h = self.stages.teb_horizon_m;
+        if !(h.is_finite() && (h == 0.0 || (h >= self.stages.teb_window_m && h <= Stages::MAX_TEB_HORIZON_M))) {
+            return Err(SettingsError::Value {
+                path: "stages.teb_horizon_m".into(),
+                message: format!(
+                    "{} is not usable; give 0 (every leg whole) or a length in metres between \
+                     stages.teb_window_m ({}) and {}",
+                    crate::geom::ShownNumber(h),
+                    crate::geom::ShownNumber(self.stages.teb_window_m),
+                    crate::geom::ShownNumber(Stages::MAX_TEB_HORIZON_M)
                 ),
             }
             .into());

@@ -27,7 +27,7 @@ mod teb_stage;
 pub use config::{PlannerConfig, SettingsError, Stages};
 pub use leg::{LegRecording, run_leg};
 pub use planner::{PlanContext, PlanOptions, Planner, Recording};
-pub use report::{PlanReport, StageKind, StageReport, StageStatus, report_legs};
+pub use report::{Coverage, PlanReport, StageKind, StageReport, StageStatus, report_legs};
 pub use teb_stage::{TebLeg, TebOutcome};
 
 pub use crate::risk::RiskConfig;

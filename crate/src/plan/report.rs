@@ -73,6 +73,48 @@ pub struct StageReport {
     pub micros: f64,
     /// What broke or failed, in words (empty when `status` is ok).
     pub problems: Vec<String>,
+    /// How much of the route the result covers (TEB only: it looks a horizon ahead per leg).
+    pub coverage: Option<Coverage>,
+}
+
+/// How much of the route a stage's result covers.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Coverage {
+    /// Length of the route the result covers, summed over legs.
+    ///
+    /// # Units
+    /// Metres.
+    pub covered_m: f64,
+    /// Length of the whole route the stage was given.
+    ///
+    /// # Units
+    /// Metres.
+    pub route_m: f64,
+    /// Legs covered only up to the horizon.
+    pub partial_legs: usize,
+}
+
+impl Coverage {
+    /// Whether every leg is covered whole.
+    pub fn is_whole(&self) -> bool {
+        self.partial_legs == 0
+    }
+
+    /// In words, for a note beside the stage's figures (`None` when whole).
+    pub fn describe(&self) -> Option<String> {
+        (!self.is_whole()).then(|| {
+            format!(
+                "covers {:.1} m of the route's {:.1} m: {} leg{} longer than the horizon \
+                 (stages.teb_horizon_m) {} followed that far only, as a local planner looks ahead; \
+                 length and travel time are of the covered part (a horizon of 0 covers every leg whole)",
+                self.covered_m,
+                self.route_m,
+                self.partial_legs,
+                if self.partial_legs == 1 { "" } else { "s" },
+                if self.partial_legs == 1 { "is" } else { "are" },
+            )
+        })
+    }
 }
 
 /// Every stage's row, in pipeline order.
@@ -101,6 +143,7 @@ fn row(stage: StageKind) -> StageReport {
         max_wheel_speed_mps: None,
         micros: 0.0,
         problems: Vec::new(),
+        coverage: None,
     }
 }
 
@@ -193,6 +236,7 @@ pub fn report_legs(legs: &[Leg], map: &CostMap, frame: GridFrame) -> PlanReport 
         teb.micros = this.legs.iter().map(|l| l.micros.teb).sum();
         let mut poses = Vec::new();
         let (mut time_s, mut wheel, mut ran, mut off) = (0.0, 0.0f64, false, true);
+        let mut coverage = Coverage { covered_m: 0.0, route_m: 0.0, partial_legs: 0 };
         for l in this.legs {
             match &l.teb {
                 TebOutcome::Off => {}
@@ -202,6 +246,9 @@ pub fn report_legs(legs: &[Leg], map: &CostMap, frame: GridFrame) -> PlanReport 
                     ran = true;
                     chain(&mut poses, t.trajectory.points.iter().map(|p| to_grid(p.pose.pos)));
                     time_s += t.trajectory.duration_s();
+                    coverage.covered_m += t.covered_m;
+                    coverage.route_m += t.path_m;
+                    coverage.partial_legs += usize::from(!t.is_whole());
                     for p in &t.trajectory.points {
                         wheel = wheel.max(p.wheels.left_mps.abs()).max(p.wheels.right_mps.abs());
                     }
@@ -225,6 +272,7 @@ pub fn report_legs(legs: &[Leg], map: &CostMap, frame: GridFrame) -> PlanReport 
             teb.metrics = Some(m);
             teb.time_s = Some(time_s);
             teb.max_wheel_speed_mps = Some(wheel);
+            teb.coverage = Some(coverage);
         }
         stages.push(teb);
         PlanReport { stages }

@@ -1,7 +1,10 @@
 //! The TEB stage of the pipeline: the leg's smoothed path optimised as a timed band (section
 //! 2.5). The TEB is a local planner, so a long leg is covered by consecutive bands of at most
 //! [`super::Stages::teb_window_m`], each starting at the pose and velocity where the last ended;
-//! time grows linearly with the path and map size does not matter.
+//! time grows linearly with the path and map size does not matter. Like the robot's own local
+//! planner, the plan's TEB looks only [`super::Stages::teb_horizon_m`] ahead: a longer leg is
+//! covered from its start to the horizon and says so ([`TebLeg::covered_m`] of
+//! [`TebLeg::path_m`]), so a 1024² maze's kilometre of corridor costs what its first metres do.
 //!
 //! Nothing infeasible passes silently: before optimising, a robot wider than the room the path
 //! leaves is refused ([`TebStageError::DoesNotFit`]); after, every broken limit is listed in
@@ -35,6 +38,17 @@ pub struct TebLeg {
     pub feasibility: Feasibility,
     /// Number of bands the leg was cut into.
     pub windows: usize,
+    /// Length of the leg's path the trajectory covers, from the leg's start (the whole of
+    /// [`TebLeg::path_m`] unless the leg is longer than the horizon).
+    ///
+    /// # Units
+    /// Metres.
+    pub covered_m: f64,
+    /// Length of the leg's whole path (the smoothed curve the TEB follows).
+    ///
+    /// # Units
+    /// Metres.
+    pub path_m: f64,
     /// The first band after every resize and LM iteration (empty unless recorded).
     pub history: Vec<BandSnapshot>,
     /// What broke, in words a user can act on (empty when feasible).
@@ -57,6 +71,11 @@ pub(super) fn run(
     if let Err(e) = fits(teb_cfg.footprint_model.bounding_radius_m(), field, &path) {
         return TebOutcome::Failed(e);
     }
+    let path_m = length_m(&path);
+    let horizon_m = cfg.stages.teb_horizon_m;
+    let whole = horizon_m <= 0.0 || path_m <= horizon_m;
+    let path = if whole { path } else { cut_at(&path, horizon_m) };
+    let covered_m = if whole { path_m } else { length_m(&path) };
     let windows = split(&path, cfg.stages.teb_window_m);
     let mut trajectory = Trajectory::default();
     let mut history = Vec::new();
@@ -67,6 +86,8 @@ pub(super) fn run(
     for (wi, w) in windows.iter().enumerate() {
         let pts = &path[w.0..=w.1];
         let last = wi + 1 == n_windows;
+        // Only the leg's real end is a stop; a horizon's end is driven through.
+        let stop_here = last && whole;
         let end = w.1;
         let goal_heading = if end + 1 < path.len() {
             heading(path[end - 1], path[end + 1])
@@ -77,7 +98,7 @@ pub(super) fn run(
             start,
             start_twist,
             goal: Pose { pos: path[end], theta_rad: goal_heading },
-            goal_twist: last.then_some(Twist::default()),
+            goal_twist: stop_here.then_some(Twist::default()),
             path: pts,
             field,
             // A global plan knows only the map: moving obstacles are the robot's to meet.
@@ -113,7 +134,38 @@ pub(super) fn run(
     }
     let feasibility = feas.unwrap_or_default();
     let problems = problems(cfg, field, &trajectory, &feasibility);
-    TebOutcome::Ran(TebLeg { trajectory, feasibility, windows: n_windows, history, problems })
+    TebOutcome::Ran(TebLeg { trajectory, feasibility, windows: n_windows, covered_m, path_m, history, problems })
+}
+
+impl TebLeg {
+    /// Whether the trajectory covers the leg to its goal (false: it stops at the horizon).
+    pub fn is_whole(&self) -> bool {
+        self.covered_m >= self.path_m - 1e-9
+    }
+}
+
+fn length_m(path: &[Point]) -> f64 {
+    path.windows(2).map(|w| (w[1] - w[0]).length()).sum()
+}
+
+/// The path from its start to `length_m` along it (the point there interpolated on its segment).
+fn cut_at(path: &[Point], length_m: f64) -> Vec<Point> {
+    let mut out = vec![path[0]];
+    let mut acc = 0.0;
+    for w in path.windows(2) {
+        let step = (w[1] - w[0]).length();
+        if acc + step >= length_m {
+            let t = if step > 0.0 { (length_m - acc) / step } else { 0.0 };
+            let p = w[0] + (w[1] - w[0]) * t;
+            if (p - w[0]).length() > 1e-9 {
+                out.push(p);
+            }
+            return out;
+        }
+        acc += step;
+        out.push(w[1]);
+    }
+    out
 }
 
 fn heading(a: Point, b: Point) -> f64 {
@@ -249,5 +301,15 @@ mod tests {
         }
         assert!(w.iter().all(|(a, b)| b > a && (path[*b] - path[*a]).length() <= 2.0 + 1e-9));
         assert_eq!(split(&path[..2], 2.0), vec![(0, 1)]);
+    }
+
+    #[test]
+    fn a_cut_path_is_a_prefix_of_the_given_length() {
+        let path: Vec<Point> = (0..=20).map(|i| Point::new(i as f64 * 0.5, (i % 2) as f64 * 0.5)).collect();
+        for want in [0.3, 0.5, 3.7, 7.0] {
+            let cut = cut_at(&path, want);
+            assert!((length_m(&cut) - want).abs() < 1e-9, "{want}: {}", length_m(&cut));
+            assert_eq!(&cut[..cut.len() - 1], &path[..cut.len() - 1]);
+        }
     }
 }

@@ -57,6 +57,12 @@ pub struct StageMetrics {
     pub compute_ms: f64,
     /// What broke or failed.
     pub problems: Vec<String>,
+    /// Length of the route the result covers, m (TEB only: it looks a horizon ahead per leg).
+    pub covered_m: Option<f64>,
+    /// Length of the whole route the stage was given, m (TEB only).
+    pub route_m: Option<f64>,
+    /// When the result covers the route only in part: what, in words (TEB beyond its horizon).
+    pub partial: Option<String>,
 }
 
 /// The answer of [`super::Session::plan`]: the metrics of every stage, or why there is no path.
@@ -153,6 +159,9 @@ impl PlanResult {
                         .then_some(s.status == StageStatus::Ok),
                     compute_ms: s.micros / 1e3,
                     problems: s.problems.clone(),
+                    covered_m: s.coverage.map(|c| c.covered_m),
+                    route_m: s.coverage.map(|c| c.route_m),
+                    partial: s.coverage.and_then(|c| c.describe()),
                 }
             })
             .collect();

@@ -181,7 +181,7 @@ fn leg_json(leg: &Leg, report: &plan::PlanReport, algo: &str, frame: GridFrame) 
         TebOutcome::Ran(t) => {
             let poses: Vec<[f64; 4]> =
                 t.trajectory.points.iter().map(|p| [p.pose.pos.x, p.pose.pos.y, p.pose.theta_rad, p.time_s]).collect();
-            json!({"units": "m, rad, s", "poses": poses, "windows": t.windows, "feasibility": t.feasibility, "problems": t.problems, "metrics": metrics(StageKind::Teb)})
+            json!({"units": "m, rad, s", "poses": poses, "windows": t.windows, "covered_m": t.covered_m, "path_m": t.path_m, "whole": t.is_whole(), "feasibility": t.feasibility, "problems": t.problems, "metrics": metrics(StageKind::Teb)})
         }
         TebOutcome::Failed(e) => json!({"error": e.to_string(), "metrics": metrics(StageKind::Teb)}),
         TebOutcome::Off => json!({"off": true}),
@@ -351,10 +351,18 @@ pub fn run(argv: &[String]) -> Result<(), String> {
         outln!("    {}", line(StageKind::Spline));
         match &leg.teb {
             TebOutcome::Ran(t) => outln!(
-                "  TEB trajectory: {} poses in {} band(s), {:.2} s",
+                "  TEB trajectory: {} poses in {} band(s), {:.2} s{}",
                 t.trajectory.points.len(),
                 t.windows,
-                t.trajectory.duration_s()
+                t.trajectory.duration_s(),
+                if t.is_whole() {
+                    String::new()
+                } else {
+                    format!(
+                        ", the first {:.1} m of the leg's {:.1} m (stages.teb_horizon_m {}; 0 = the whole leg)",
+                        t.covered_m, t.path_m, cfg.stages.teb_horizon_m
+                    )
+                }
             ),
             TebOutcome::Failed(e) => outln!("  TEB: none ({e})"),
             TebOutcome::Off => outln!("  TEB: off"),
@@ -383,6 +391,9 @@ fn stage_line(s: &plan::StageReport) -> String {
     }
     if let Some(w) = s.max_wheel_speed_mps {
         out += &format!(", max wheel speed {w:.3} m/s");
+    }
+    if let Some(c) = s.coverage.filter(|c| !c.is_whole()) {
+        out += &format!(", over the first {:.1} m of {:.1} m (TEB horizon)", c.covered_m, c.route_m);
     }
     if s.micros > 0.0 {
         out += &format!(", stage {:.0} µs", s.micros);
