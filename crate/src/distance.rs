@@ -19,7 +19,7 @@
 
 use crate::geom::{Cell, Point, Vec2};
 use crate::grid::{GridFrame, OccupancyGrid};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// Anything that can tell the clearance at a world point and its gradient: the grid's distance
 /// field, or an analytic field in tests.
@@ -136,6 +136,8 @@ pub struct DistanceField {
     /// maps built from this field (they keep it for their clearance queries).
     sq: Arc<Vec<u32>>,
     scratch: Scratch,
+    /// One work space per band of rows when the transform runs on several threads.
+    bands: Vec<Scratch>,
 }
 
 /// Per-row work space of the lower-envelope pass, kept between recomputations.
@@ -149,6 +151,19 @@ struct Scratch {
     env: Vec<Parabola>,
     /// First column of each envelope parabola's stretch, plus the row's end.
     start: Vec<u32>,
+    /// Banded transform only: this band's own sweep value at its edge row, per column.
+    edge: Vec<u32>,
+    /// Banded transform only: the sweep value carried in from the bands above (then below).
+    carry: Vec<u32>,
+}
+
+impl Scratch {
+    fn fit(&mut self, w: usize) {
+        self.col.resize(w, FAR);
+        self.row.resize(w, 0);
+        self.env.resize(w, Parabola::default());
+        self.start.resize(w + 1, 0);
+    }
 }
 
 impl Default for DistanceField {
@@ -161,6 +176,7 @@ impl Default for DistanceField {
             has_obstacles: false,
             sq: Arc::default(),
             scratch: Scratch::default(),
+            bands: Vec::new(),
         }
     }
 }
@@ -180,6 +196,14 @@ impl DistanceField {
         self.compute_blocked(grid.width(), grid.height(), grid.blocked(), frame);
     }
 
+    /// [`DistanceField::compute_into`] on exactly `threads` bands of rows, one thread each (1: the
+    /// serial one-pass transform). `compute_into` picks the count itself (every core on maps of a
+    /// million cells or more, one in the browser); this is for benchmarks that compare the two and
+    /// for callers that must stay on their own thread. The result is the same for every count.
+    pub fn compute_into_on_threads(&mut self, grid: &OccupancyGrid, frame: GridFrame, threads: usize) {
+        self.compute_blocked_on(grid.width(), grid.height(), grid.blocked(), frame, threads.max(1));
+    }
+
     /// The transform of a row-major slice of blocked flags (`width × height` of them), for callers
     /// that hold obstacle flags rather than an [`OccupancyGrid`] (a cost map assembled from its
     /// zones). A slice of another length is treated as a map without obstacles of that size.
@@ -194,6 +218,13 @@ impl DistanceField {
     }
 
     fn compute_blocked(&mut self, width: u32, height: u32, blocked: &[bool], frame: GridFrame) {
+        let threads = threads_for(width as usize * height as usize);
+        self.compute_blocked_on(width, height, blocked, frame, threads);
+    }
+
+    /// [`DistanceField::compute_blocked`] on `threads` bands of rows (1: the one-pass serial
+    /// transform); the result is the same whatever the count.
+    fn compute_blocked_on(&mut self, width: u32, height: u32, blocked: &[bool], frame: GridFrame, threads: usize) {
         let (w, h) = (width as usize, height as usize);
         self.width = width;
         self.height = height;
@@ -210,12 +241,13 @@ impl DistanceField {
             sq.fill(NO_OBSTACLE);
             return;
         }
+        if threads > 1 && h > 1 {
+            transform_in_bands(blocked, sq, w, h, threads.min(h), &mut self.bands);
+            return;
+        }
         let s = &mut self.scratch;
         s.col.clear();
-        s.col.resize(w, FAR);
-        s.row.resize(w, 0);
-        s.env.resize(w, Parabola::default());
-        s.start.resize(w + 1, 0);
+        s.fit(w);
         // Downward sweep: distance to the nearest obstacle at or above, per column.
         for (row_blocked, row_out) in blocked.chunks_exact(w).zip(sq.chunks_exact_mut(w)) {
             for ((c, &b), out) in s.col.iter_mut().zip(row_blocked).zip(row_out.iter_mut()) {
@@ -480,6 +512,121 @@ fn lower_envelope_row(g: &[u32], out: &mut [u32], env: &mut [Parabola], start: &
     }
 }
 
+/// Maps of at least this many cells are transformed on several threads (native builds only):
+/// below it, starting the threads costs about what they save.
+const PARALLEL_MIN_CELLS: usize = 1 << 20;
+
+/// How many threads transform a map of `cells` cells: all the cores on big maps, one in the
+/// browser (the page's module has no threads) and on small maps.
+fn threads_for(cells: usize) -> usize {
+    if cfg!(target_arch = "wasm32") || cells < PARALLEL_MIN_CELLS {
+        1
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get().min(8))
+    }
+}
+
+/// The squared EDT of `blocked` (`w × h`, with obstacles) into `sq`, in `bands` bands of rows,
+/// one thread each. The column sweeps run down and then up every band on its own, starting from
+/// "no obstacle"; the value a sweep would have carried in from the bands above (below) is then
+/// worked out band after band from each band's edge row (one row of work per band) and folded
+/// in with a `min`, because a band's own sweep value and the carried one plus the rows walked are
+/// the two candidates for the nearest obstacle in that direction. Rows are then finished with
+/// their lower envelope, band by band in parallel: the same integers as the serial transform.
+fn transform_in_bands(blocked: &[bool], sq: &mut [u32], w: usize, h: usize, bands: usize, scratch: &mut Vec<Scratch>) {
+    let rows = h.div_ceil(bands);
+    let bands = h.div_ceil(rows);
+    scratch.resize_with(bands, Scratch::default);
+    for s in scratch.iter_mut() {
+        s.fit(w);
+        s.edge.resize(w, FAR);
+        s.carry.resize(w, FAR);
+    }
+    let band_rows = |b: usize| rows.min(h - b * rows) as u32;
+    // Down: each band's own sweep; its last row's values are its edge.
+    let parts = sq.chunks_mut(rows * w).zip(blocked.chunks(rows * w)).zip(scratch.iter_mut());
+    on_threads(parts, |((out, blk), s)| {
+        s.col.fill(FAR);
+        for (row_blocked, row_out) in blk.chunks_exact(w).zip(out.chunks_exact_mut(w)) {
+            for ((c, &b), o) in s.col.iter_mut().zip(row_blocked).zip(row_out.iter_mut()) {
+                *c = if b { 0 } else { *c + 1 };
+                *o = *c;
+            }
+        }
+        s.edge.copy_from_slice(&s.col);
+    });
+    // The value the downward sweep carries into each band: at the last row of the band above.
+    scratch[0].carry.fill(FAR);
+    for b in 1..bands {
+        let (above, this) = scratch.split_at_mut(b);
+        let (prev, n) = (&above[b - 1], band_rows(b - 1));
+        for ((c, &e), &p) in this[0].carry.iter_mut().zip(&prev.edge).zip(&prev.carry) {
+            *c = e.min(p + n);
+        }
+    }
+    // Up, with the down values completed (own value or carried one plus the rows walked): each
+    // band's own upward sweep; its first row's values are its edge.
+    let parts = sq.chunks_mut(rows * w).zip(blocked.chunks(rows * w)).zip(scratch.iter_mut());
+    on_threads(parts, |((out, blk), s)| {
+        s.col.fill(FAR);
+        for (i, (row_blocked, row_out)) in blk.chunks_exact(w).zip(out.chunks_exact_mut(w)).enumerate().rev() {
+            let walked = i as u32 + 1;
+            for (((c, &b), o), &carry) in s.col.iter_mut().zip(row_blocked).zip(row_out.iter_mut()).zip(&s.carry) {
+                *c = if b { 0 } else { *c + 1 };
+                *o = (*o).min(carry + walked).min(*c);
+            }
+        }
+        s.edge.copy_from_slice(&s.col);
+    });
+    // The value the upward sweep carries into each band: at the first row of the band below.
+    scratch[bands - 1].carry.fill(FAR);
+    for b in (0..bands - 1).rev() {
+        let (this, below) = scratch.split_at_mut(b + 1);
+        let (next, n) = (&below[0], band_rows(b + 1));
+        for ((c, &e), &p) in this[b].carry.iter_mut().zip(&next.edge).zip(&next.carry) {
+            *c = e.min(p + n);
+        }
+    }
+    // Every row's 1-D distances are complete with the upward carry: finish with the envelopes.
+    on_threads(sq.chunks_mut(rows * w).zip(scratch.iter_mut()), |(out, s)| {
+        let n = out.len() / w;
+        for (i, row_out) in out.chunks_exact_mut(w).enumerate() {
+            let walked = (n - i) as u32;
+            for ((g, &o), &carry) in s.row.iter_mut().zip(row_out.iter()).zip(&s.carry) {
+                *g = o.min(carry + walked);
+            }
+            lower_envelope_row(&s.row, row_out, &mut s.env, &mut s.start);
+        }
+    });
+}
+
+/// Runs `work` on every item, each on a thread of its own (the first on the calling thread, and
+/// any whose thread cannot be started there too), and returns when all are done.
+fn on_threads<T: Send>(items: impl Iterator<Item = T>, work: impl Fn(T) + Sync) {
+    fn take<T>(slot: &Mutex<Option<T>>) -> Option<T> {
+        slot.lock().ok().and_then(|mut s| s.take())
+    }
+    let slots: Vec<Mutex<Option<T>>> = items.map(|t| Mutex::new(Some(t))).collect();
+    let work = &work;
+    std::thread::scope(|scope| {
+        for slot in slots.iter().skip(1) {
+            let run = move || {
+                if let Some(t) = take(slot) {
+                    work(t);
+                }
+            };
+            if std::thread::Builder::new().spawn_scoped(scope, run).is_err()
+                && let Some(t) = take(slot)
+            {
+                work(t);
+            }
+        }
+        if let Some(t) = slots.first().and_then(take) {
+            work(t);
+        }
+    });
+}
+
 /// One parabola of the lower envelope: root column `q` and `f = g² + q²`.
 #[derive(Clone, Copy, Debug, Default)]
 struct Parabola {
@@ -508,6 +655,41 @@ mod tests {
         let mut out = [7u32; 3];
         lower_envelope_row(&[FAR, FAR + 5, FAR + 8192], &mut out, &mut env, &mut start);
         assert_eq!(out, [NO_OBSTACLE; 3]);
+    }
+
+    /// The banded transform (several threads) gives the serial transform's integers on maps of
+    /// every shape, with bands that hold no obstacle (so carries cross several bands) and bands of
+    /// one row.
+    #[test]
+    fn banded_transform_equals_the_serial_one() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let frame = GridFrame::new(1.0, 1);
+        for case in 0..300 {
+            let w = 1 + (next() % 40) as u32;
+            let h = 2 + (next() % 40) as u32;
+            let density = [0.002, 0.02, 0.2, 0.6][case % 4];
+            let mut blocked: Vec<bool> = (0..w * h).map(|_| (next() % 10_000) as f64 / 10_000.0 < density).collect();
+            if case % 5 == 0 {
+                // One obstacle only, in the first or last row: every other band carries.
+                blocked.fill(false);
+                let x = (next() % w as u64) as usize;
+                let y = if case % 10 == 0 { 0 } else { h as usize - 1 };
+                blocked[y * w as usize + x] = true;
+            }
+            let mut serial = DistanceField::default();
+            serial.compute_blocked_on(w, h, &blocked, frame, 1);
+            for threads in [2, 3, 5, h as usize] {
+                let mut banded = DistanceField::default();
+                banded.compute_blocked_on(w, h, &blocked, frame, threads);
+                assert_eq!(banded.squared(), serial.squared(), "{w}×{h}, {threads} bands, case {case}");
+            }
+        }
     }
 
     #[test]

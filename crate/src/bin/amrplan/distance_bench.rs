@@ -84,6 +84,13 @@ pub fn run(argv: &[String]) -> Result<(), String> {
     );
     let mut field = DistanceField::compute(&grid, frame);
     let edt_into = fastest((0..reps).map(|_| time(&mut || field.compute_into(&grid, frame))).collect());
+    // The one-thread transform beside it (compute_into bands big maps over every core).
+    let mut serial_field = DistanceField::compute(&grid, frame);
+    let edt_serial =
+        fastest((0..reps).map(|_| time(&mut || serial_field.compute_into_on_threads(&grid, frame, 1))).collect());
+    if serial_field.squared() != field.squared() {
+        return Err("the one-thread transform disagrees with the banded one".into());
+    }
     let config = RiskConfig::default();
     let mut map = CostMap::build(&grid, &field, &config).map_err(|e| e.to_string())?;
     let rebuild = fastest(
@@ -129,7 +136,7 @@ pub fn run(argv: &[String]) -> Result<(), String> {
     let brute_ms = sample_ms * cells as f64 / picks.len() as f64;
     outln!(
         "{{\"bench\":\"distance\",\"map\":\"{name}\",\"width\":{},\"height\":{},\"obstacles\":{},\"reps\":{reps},\
-\"edt_ms\":{edt:.3},\"edt_into_ms\":{edt_into:.3},\"costmap_rebuild_ms\":{rebuild:.3},\
+\"edt_ms\":{edt:.3},\"edt_into_ms\":{edt_into:.3},\"edt_one_thread_ms\":{edt_serial:.3},\"costmap_rebuild_ms\":{rebuild:.3},\
 \"row_quadratic_ms\":{row_quadratic:.1},\"brute_force_ms_extrapolated\":{brute_ms:.0},\"brute_sample_cells\":{},\
 \"brute_sample_agrees\":{agree},\"speedup_vs_row_quadratic\":{:.1},\"speedup_vs_brute_force\":{:.0}}}",
         grid.width(),
