@@ -31,6 +31,18 @@ export function showPresetCaption(preset) {
   renderCaption();
 }
 
+/** The caption's state, to put back later with {@link restoreCaption} (the lesson keeps it). */
+export function captionState() {
+  return { ...caption };
+}
+
+/** Puts back a state from {@link captionState}. */
+export function restoreCaption(saved) {
+  caption.preset = saved?.preset ?? null;
+  caption.edited = Boolean(saved?.edited);
+  renderCaption();
+}
+
 /** The map was edited: the prompt gives way to a line saying how to get the preset back. */
 export function captionEdited() {
   if (!caption.preset || caption.edited) return;

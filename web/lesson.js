@@ -2,14 +2,18 @@
 // each step loading its map with the layers of that stage on and the later ones off, its
 // sentence of why, what to try and its equation. Back / Next, the keyboard (PageUp / PageDown,
 // the arrows inside the panel), deep links `#lesson=3` (1-based). Leaving the lesson puts back the
-// map, settings and layers the page had before it started.
+// map, settings, layers, preset caption and undo history the page had before it started. The
+// steps are not undo steps: within a step, undo takes back the student's own edits of that step's
+// map; the page's history is set aside for the lesson and comes back with the page's map.
 
 import { $ } from './dom.js';
+import { captionState, restoreCaption } from './guide.js';
 import { renderLegend } from './legend.js';
 import { LESSON } from './lesson-steps.js';
 import { loadMapText, loadPreset } from './maps.js';
+import { syncUndoButtons } from './persist.js';
 import { presetSettings, usePageSettings } from './settings.js';
-import { api, app, lesson, state } from './state.js';
+import { api, app, lesson, state, undoStack } from './state.js';
 import { setStatus } from './status.js';
 import { demoNextPlan } from './timeline.js';
 import { resizeCanvas } from './viewport.js';
@@ -31,6 +35,10 @@ export async function openLesson(i = 0) {
   if (!app.session) return false;
   if (!lesson.active) {
     lesson.before = snapshot();
+    // The page's undo history waits for the lesson's end (undo inside a step is that step's).
+    undoStack.undo = [];
+    undoStack.redo = [];
+    syncUndoButtons();
     lesson.active = true;
     document.body.classList.add('in-lesson');
     $('lesson').hidden = false;
@@ -62,13 +70,18 @@ export async function leaveLesson(restore = true) {
   if (location.hash.startsWith('#lesson')) history.replaceState(null, '', location.pathname + location.search);
   const before = lesson.before;
   lesson.before = null;
+  // The lesson's own edits are not the page's history: the page's comes back either way.
+  undoStack.undo = before ? before.undo : [];
+  undoStack.redo = before ? before.redo : [];
+  syncUndoButtons();
   if (!restore) return;
   if (!before) { await loadPreset(0); $('preset').value = '0'; return; }
   setLayers(before.layers);
   usePageSettings({ settings: before.settings, resolutionM: before.resolutionM });
   const pt = (c) => [c.x, c.y];
-  loadMapText(before.mapText, before.name, before.start && pt(before.start), before.goals.map(pt), true);
+  loadMapText(before.mapText, before.name, before.start && pt(before.start), before.goals.map(pt), false);
   $('preset').value = before.preset;
+  restoreCaption(before.caption);
   setStatus('Left the lesson: your map is back.');
 }
 
@@ -83,6 +96,9 @@ function snapshot() {
     resolutionM: state.resolutionM,
     layers: { ...state.layers },
     preset: $('preset').value,
+    caption: captionState(),
+    undo: undoStack.undo,
+    redo: undoStack.redo,
   };
 }
 
@@ -121,7 +137,13 @@ async function showStep(i) {
   resizeCanvas();
   setLayers(step.layers);
   usePageSettings(presetSettings({ settings: step.settings, resolution_m: step.resolutionM }));
-  const ok = loadMapText(text, step.map, step.start, step.goals, true);
+  const ok = loadMapText(text, step.map, step.start, step.goals, false);
+  if (ok) {
+    // Undo within a step is that step's: never back into another step's map.
+    undoStack.undo = [];
+    undoStack.redo = [];
+    syncUndoButtons();
+  }
   const preset = app.presets.findIndex((p) => p.file === step.map);
   $('preset').value = preset >= 0 ? String(preset) : 'custom';
   if (ok && step.layers.explored) demoNextPlan();

@@ -107,7 +107,13 @@ test('lesson: the step dots reach pruning, the B-spline and the TEB; Leave bring
   const page = await openPage(env.browser.context, env.server.url, DESK);
   await page.selectOption('#algorithm', 'dijkstra');
   await idle(page);
+  // An edit of the page's own, so there is an undo history to keep apart from the lesson's.
+  await rect(page, { x: 1, y: 1 }, { x: 2, y: 1 });
+  await idle(page);
   const before = await mapOf(page);
+  const captionBefore = await page.textContent('#caption');
+  const undoBefore = await page.isDisabled('#undo');
+  assert.equal(undoBefore, false, 'the edit is undoable');
   await page.click('#lesson-btn');
   assert.equal(await page.isDisabled('#lesson-back'), true, 'Back is off on the first step');
   await page.click('#lesson-dots li:nth-child(5) button');
@@ -122,6 +128,7 @@ test('lesson: the step dots reach pruning, the B-spline and the TEB; Leave bring
   v = await lessonView(page);
   assert.match(v.title, /elastic band/);
   assert.equal(v.layers.teb, true);
+  assert.equal(await page.isDisabled('#undo'), true, 'a lesson step is not an undo step');
   const r = await lastResult(page);
   assert.ok(r.stages.some((s) => s.stage === 'teb'), 'the TEB step runs the TEB stage');
 
@@ -133,6 +140,12 @@ test('lesson: the step dots reach pruning, the B-spline and the TEB; Leave bring
   assert.deepEqual((await mapOf(page)).blocked, before.blocked, 'the map from before the lesson is back');
   assert.ok(Object.values(v.layers).every(Boolean), 'every layer is back on');
   assert.equal(v.algorithm, 'dijkstra', 'the settings from before the lesson are back');
+  assert.ok(captionBefore.length > 10, `the preset's prompt was under the menu: "${captionBefore}"`);
+  assert.equal(await page.textContent('#caption'), captionBefore, "the preset's prompt is back");
+  assert.equal(await page.isDisabled('#undo'), undoBefore, 'the undo history from before the lesson is back');
+  await page.click('#undo');
+  await idle(page);
+  assert.notDeepEqual((await mapOf(page)).blocked, before.blocked, "undo takes back the page's own edit, not a lesson step");
   assert.deepEqual(page.errors, []);
   await page.close();
 });
