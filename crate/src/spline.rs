@@ -205,29 +205,6 @@ fn de_boor(p: usize, ctrl: &[Vec2], knots: &[f64], u: f64) -> Vec2 {
     de_boor_in_span(p, ctrl, knots, u, count)
 }
 
-/// [`de_boor`] starting its span search at `*hint` (the `count` of the last evaluation of the
-/// same curve, left there for the next): evaluations in parameter order then find their span in
-/// a step or two instead of a binary search over all the knots. Same result, bit for bit.
-fn de_boor_near(p: usize, ctrl: &[Vec2], knots: &[f64], u: f64, hint: &mut usize) -> Vec2 {
-    let n = ctrl.len();
-    if n == 0 {
-        return Vec2::ZERO;
-    }
-    // The partition point of `t <= u` over the sorted knots, walked to from the hint.
-    let sub = &knots[p..=n];
-    let mut count = (*hint).min(sub.len());
-    // `u` may be NaN: no knot is then at or below it, as for the binary search.
-    let at_or_below = |t: f64| t <= u;
-    while count > 0 && !at_or_below(sub[count - 1]) {
-        count -= 1;
-    }
-    while count < sub.len() && at_or_below(sub[count]) {
-        count += 1;
-    }
-    *hint = count;
-    de_boor_in_span(p, ctrl, knots, u, count)
-}
-
 /// De Boor's algorithm in the span found by the search (`count` knots of `knots[p..=n]` at or
 /// below `u`), unrolled for each degree the curves have (the same operations in the same order
 /// as the loop over any degree).
@@ -255,15 +232,6 @@ fn de_boor_fixed<const P: usize>(ctrl: &[Vec2], knots: &[f64], u: f64, k: usize)
         }
     }
     d[P]
-}
-
-/// Span-search hints of the curve and its two derivatives, for evaluations in parameter order
-/// (see [`de_boor_near`]).
-#[derive(Clone, Copy, Debug, Default)]
-struct SpanHints {
-    point: usize,
-    d1: usize,
-    d2: usize,
 }
 
 fn hodograph(p: usize, ctrl: &[Vec2], knots: &[f64]) -> Vec<Vec2> {
@@ -384,57 +352,56 @@ impl BSpline {
         Some(v.perp_dot(a) / (speed * speed * speed))
     }
 
-    /// [`BSpline::point`] with a span hint (see [`de_boor_near`]).
-    fn point_near(&self, u: f64, hints: &mut SpanHints) -> Point {
-        let v = de_boor_near(self.degree, &self.control, &self.knots, u, &mut hints.point);
-        Point::new(v.x, v.y)
+    /// The polynomial of knot span `k` (`knots[k] < knots[k + 1]`) in power form, from the curve
+    /// and its derivatives at the span's ends (de Boor's algorithm in that span).
+    fn span_poly(&self, k: usize) -> SpanPoly {
+        let (p, len) = (self.degree, self.knots.len());
+        let (a, b) = (self.knots[k], self.knots[k + 1]);
+        let h = b - a;
+        let c0 = eval_in_span(p, &self.control, &self.knots, a, k);
+        let c1 = if p >= 1 { eval_in_span(p - 1, &self.d1, &self.knots[1..len - 1], a, k - 1) * h } else { Vec2::ZERO };
+        let (c2, c3) = if p >= 2 {
+            let knots = &self.knots[2..len - 2];
+            let (s0, s1) =
+                (eval_in_span(p - 2, &self.d2, knots, a, k - 2), eval_in_span(p - 2, &self.d2, knots, b, k - 2));
+            (s0 * (0.5 * h * h), (s1 - s0) * (h * h / 6.0))
+        } else {
+            (Vec2::ZERO, Vec2::ZERO)
+        };
+        SpanPoly { a, inv_h: 1.0 / h, c: [c0, c1, c2, c3] }
     }
 
-    /// [`BSpline::first_derivative`] with a span hint.
-    fn first_derivative_near(&self, u: f64, hints: &mut SpanHints) -> Vec2 {
-        if self.degree == 0 {
-            return Vec2::ZERO;
-        }
-        de_boor_near(self.degree - 1, &self.d1, &self.knots[1..self.knots.len() - 1], u, &mut hints.d1)
-    }
-
-    /// [`BSpline::second_derivative`] with a span hint.
-    fn second_derivative_near(&self, u: f64, hints: &mut SpanHints) -> Vec2 {
-        if self.degree < 2 {
-            return Vec2::ZERO;
-        }
-        de_boor_near(self.degree - 2, &self.d2, &self.knots[2..self.knots.len() - 2], u, &mut hints.d2)
-    }
-
-    /// ∫ₐᵇ |C′(u)| du by the five-point Gauss–Legendre rule.
-    fn speed_integral(&self, a: f64, b: f64, hints: &mut SpanHints) -> f64 {
-        let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
-        GL_X.iter().zip(GL_W).map(|(x, w)| w * self.first_derivative_near(m + h * x, hints).length()).sum::<f64>() * h
-    }
-
-    /// A table of (parameter, arc length) pairs, increasing, from (0, 0) to (1, length).
-    fn arc_table(&self) -> (Vec<f64>, Vec<f64>) {
+    /// The arc-length table: (parameter, arc length) pairs, increasing, from (0, 0) to
+    /// (1, length), [`ARC_STEPS_PER_SPAN`] per knot span, with every span's polynomial.
+    fn arc_table(&self) -> ArcTable {
         let n = self.control.len();
         let spans = n.saturating_sub(self.degree);
-        let mut us = Vec::with_capacity(spans * ARC_STEPS_PER_SPAN + 1);
-        let mut ss = Vec::with_capacity(spans * ARC_STEPS_PER_SPAN + 1);
-        us.push(0.0);
-        ss.push(0.0);
-        let mut hints = SpanHints::default();
+        let mut table = ArcTable {
+            us: Vec::with_capacity(spans * ARC_STEPS_PER_SPAN + 1),
+            ss: Vec::with_capacity(spans * ARC_STEPS_PER_SPAN + 1),
+            span: Vec::with_capacity(spans * ARC_STEPS_PER_SPAN),
+            polys: Vec::with_capacity(spans),
+        };
+        table.us.push(0.0);
+        table.ss.push(0.0);
         for k in self.degree..n {
             let (a, b) = (self.knots[k], self.knots[k + 1]);
             if b <= a {
                 continue;
             }
+            let poly = self.span_poly(k);
+            table.polys.push(poly);
+            let (mut prev_u, mut prev_s) = (*table.us.last().unwrap_or(&0.0), *table.ss.last().unwrap_or(&0.0));
             for i in 1..=ARC_STEPS_PER_SPAN {
                 let u = a + (b - a) * i as f64 / ARC_STEPS_PER_SPAN as f64;
-                let prev = *us.last().unwrap_or(&0.0);
-                let s = ss.last().copied().unwrap_or(0.0) + self.speed_integral(prev, u, &mut hints);
-                us.push(u);
-                ss.push(s);
+                prev_s += poly.speed_integral(prev_u, u);
+                prev_u = u;
+                table.us.push(u);
+                table.ss.push(prev_s);
+                table.span.push(table.polys.len() - 1);
             }
         }
-        (us, ss)
+        table
     }
 
     /// Total arc length of the curve.
@@ -442,32 +409,39 @@ impl BSpline {
     /// # Units
     /// Metres.
     pub fn length_m(&self) -> f64 {
-        self.arc_table().1.last().copied().unwrap_or(0.0)
+        self.arc_table().ss.last().copied().unwrap_or(0.0)
     }
 
     /// Samples at equal arc-length steps of at most `spacing_m`, from the start to the goal
     /// (both included; a single sample for a curve of zero length).
+    ///
+    /// Each sample's parameter solves `s(u) = s` by Newton steps inside one interval of the
+    /// arc-length table, and the curve is evaluated from its span's power form ([`SpanPoly`]):
+    /// the same values as de Boor's algorithm up to rounding, at a fraction of its cost.
     pub fn sample_by_arc_length(&self, spacing_m: f64) -> Vec<Sample> {
-        let (us, ss) = self.arc_table();
+        let table = self.arc_table();
+        let (us, ss) = (&table.us, &table.ss);
         let total = ss.last().copied().unwrap_or(0.0);
-        let mut hints = SpanHints::default();
-        let sample = |u: f64, s: f64, hints: &mut SpanHints| {
-            let v = self.first_derivative_near(u, hints);
-            let pos = self.point_near(u, hints);
-            // The curvature as [`BSpline::curvature`] computes it, from the same first derivative.
-            let a = self.second_derivative_near(u, hints);
+        let sample = |poly: Option<&SpanPoly>, u: f64, s: f64| {
+            let (v, pos, a) = match poly {
+                Some(poly) => {
+                    let t = poly.t(u);
+                    (poly.d1(t), poly.point(t), poly.d2(t))
+                }
+                None => (self.first_derivative(u), self.point(u).to_vec2(), self.second_derivative(u)),
+            };
             let speed = v.length();
             let curvature_per_m = if speed < 1e-9 { None } else { Some(v.perp_dot(a) / (speed * speed * speed)) };
             Sample {
                 u,
                 s_m: s,
-                pos,
-                heading_rad: if v.length() > 1e-12 { v.y.atan2(v.x) } else { f64::NAN },
+                pos: Point::new(pos.x, pos.y),
+                heading_rad: if speed > 1e-12 { v.y.atan2(v.x) } else { f64::NAN },
                 curvature_per_m,
             }
         };
-        if total.is_nan() || total <= 0.0 || spacing_m.is_nan() || spacing_m <= 0.0 {
-            return vec![sample(0.0, 0.0, &mut hints)];
+        if total.is_nan() || total <= 0.0 || spacing_m.is_nan() || spacing_m <= 0.0 || table.span.is_empty() {
+            return vec![sample(table.polys.first(), 0.0, 0.0)];
         }
         let count = (total / spacing_m).ceil().max(1.0) as usize;
         let mut out = Vec::with_capacity(count + 1);
@@ -477,15 +451,16 @@ impl BSpline {
             while idx + 2 < ss.len() && ss[idx + 1] < s {
                 idx += 1;
             }
+            let poly = &table.polys[table.span[idx]];
             let (u0, u1, s0, s1) = (us[idx], us[idx + 1], ss[idx], ss[idx + 1]);
             let mut u = if s1 > s0 { u0 + (u1 - u0) * ((s - s0) / (s1 - s0)).clamp(0.0, 1.0) } else { u0 };
             // Newton steps on s(u) − s = 0 within the table interval.
             for _ in 0..3 {
-                let speed = self.first_derivative_near(u, &mut hints).length();
+                let speed = poly.d1(poly.t(u)).length();
                 if speed < 1e-12 {
                     break;
                 }
-                let err = s0 + self.speed_integral(u0, u, &mut hints) - s;
+                let err = s0 + poly.speed_integral(u0, u) - s;
                 let next = (u - err / speed).clamp(u0, u1);
                 // A step is a function of `u` alone: once it leaves `u` as it is, so would the
                 // remaining ones.
@@ -497,9 +472,81 @@ impl BSpline {
             if i == count {
                 u = 1.0;
             }
-            out.push(sample(u, s, &mut hints));
+            out.push(sample(Some(poly), u, s));
         }
         out
+    }
+}
+
+/// The arc-length table of a curve (see [`BSpline::arc_table`]).
+struct ArcTable {
+    /// Parameters, increasing from 0 to 1.
+    us: Vec<f64>,
+    /// Arc length from the start at each parameter.
+    ///
+    /// # Units
+    /// Metres.
+    ss: Vec<f64>,
+    /// For the interval `us[i]..us[i + 1]`, its span's index in `polys`.
+    span: Vec<usize>,
+    /// The polynomials of the spans of positive length, in order.
+    polys: Vec<SpanPoly>,
+}
+
+/// One knot span of a curve in power form: with `t = (u − a) / h` in `[0, 1]`, the point is
+/// `c0 + c1 t + c2 t² + c3 t³`. Horner's rule on it costs a few multiplications where de Boor's
+/// algorithm costs six divisions, which is what sampling a long curve spends its time on.
+#[derive(Clone, Copy, Debug)]
+struct SpanPoly {
+    /// The span's first parameter.
+    a: f64,
+    /// One over the span's parameter width.
+    inv_h: f64,
+    /// Power-form coefficients in `t`.
+    ///
+    /// # Units
+    /// Metres.
+    c: [Vec2; 4],
+}
+
+impl SpanPoly {
+    /// The local parameter of `u`.
+    fn t(&self, u: f64) -> f64 {
+        (u - self.a) * self.inv_h
+    }
+
+    fn point(&self, t: f64) -> Vec2 {
+        let c = &self.c;
+        ((c[3] * t + c[2]) * t + c[1]) * t + c[0]
+    }
+
+    /// dC/du at local parameter `t`.
+    fn d1(&self, t: f64) -> Vec2 {
+        let c = &self.c;
+        ((c[3] * (3.0 * t) + c[2] * 2.0) * t + c[1]) * self.inv_h
+    }
+
+    /// d²C/du² at local parameter `t`.
+    fn d2(&self, t: f64) -> Vec2 {
+        let c = &self.c;
+        (c[3] * (6.0 * t) + c[2] * 2.0) * (self.inv_h * self.inv_h)
+    }
+
+    /// ∫ₐᵇ |C′(u)| du by the five-point Gauss–Legendre rule.
+    fn speed_integral(&self, a: f64, b: f64) -> f64 {
+        let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+        GL_X.iter().zip(GL_W).map(|(x, w)| w * self.d1(self.t(m + h * x)).length()).sum::<f64>() * h
+    }
+}
+
+/// The curve of degree `p` at `u` in span `k` (de Boor's algorithm without the span search).
+fn eval_in_span(p: usize, ctrl: &[Vec2], knots: &[f64], u: f64, k: usize) -> Vec2 {
+    match p {
+        0 => ctrl[k],
+        1 => de_boor_fixed::<1>(ctrl, knots, u, k),
+        2 => de_boor_fixed::<2>(ctrl, knots, u, k),
+        3 => de_boor_fixed::<3>(ctrl, knots, u, k),
+        _ => Vec2::ZERO,
     }
 }
 
@@ -849,7 +896,7 @@ mod tests {
     }
 
     /// Arc-length sampling as first written: every evaluation by binary search over the knots,
-    /// three Newton steps always (the reference for the span hints and the early stop).
+    /// three Newton steps always (the reference for the power form and the early stop).
     fn samples_reference(c: &BSpline, spacing_m: f64) -> Vec<Sample> {
         let integral = |a: f64, b: f64| {
             let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
@@ -905,7 +952,7 @@ mod tests {
     }
 
     #[test]
-    fn sampling_equals_the_reference_bit_for_bit() {
+    fn sampling_equals_the_reference() {
         let mut state = 0x1234_5678_9abc_def1u64;
         let mut next = move || {
             state ^= state << 13;
@@ -925,10 +972,23 @@ mod tests {
             let spacing = 0.01 + next() * 0.2;
             let (got, want) = (c.sample_by_arc_length(spacing), samples_reference(&c, spacing));
             assert_eq!(got.len(), want.len(), "round {round}");
+            // The power form rounds differently from de Boor's algorithm; everything else is
+            // the same computation, so the samples agree to rounding.
+            let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-9 * scale.max(1.0);
             for (g, w) in got.iter().zip(&want) {
-                assert_eq!(g.u.to_bits(), w.u.to_bits(), "round {round}");
-                assert_eq!((g.s_m, g.pos, g.curvature_per_m), (w.s_m, w.pos, w.curvature_per_m), "round {round}");
-                assert_eq!(g.heading_rad.to_bits(), w.heading_rad.to_bits(), "round {round}");
+                assert!((g.u - w.u).abs() <= 1e-6, "round {round}: u {} vs {}", g.u, w.u);
+                assert!(close(g.s_m, w.s_m, w.s_m), "round {round}");
+                assert!(g.pos.distance(w.pos) <= 1e-9, "round {round}: {:?} vs {:?}", g.pos, w.pos);
+                match (g.curvature_per_m, w.curvature_per_m) {
+                    (Some(a), Some(b)) => assert!(close(a, b, b.abs() * 1e3), "round {round}: κ {a} vs {b}"),
+                    (a, b) => assert_eq!(a.is_some(), b.is_some(), "round {round}"),
+                }
+                if w.heading_rad.is_nan() {
+                    assert!(g.heading_rad.is_nan(), "round {round}");
+                } else {
+                    let dh = (g.heading_rad - w.heading_rad).rem_euclid(std::f64::consts::TAU);
+                    assert!(dh.min(std::f64::consts::TAU - dh) < 1e-7, "round {round}");
+                }
             }
         }
     }

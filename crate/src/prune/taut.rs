@@ -93,6 +93,22 @@ pub fn touched_cells(a: Vec2, b: Vec2, mut f: impl FnMut(Cell) -> bool) -> bool 
 /// assert!(segment_clear(&map, Vec2::new(0.5, 0.5), Vec2::new(0.99, 0.99)));
 /// ```
 pub fn segment_clear(map: &CostMap, a: Vec2, b: Vec2) -> bool {
+    // Most segments the visibility search asks about cross a wall somewhere in their middle:
+    // a few probes find it without walking from one end. Each probe's cell is one
+    // [`touched_cells`] visits (the probe lies on the segment to within rounding, far inside
+    // its 1e-9 margin), so a blocked probe means a blocked segment and the answer is the walk's.
+    let d = b - a;
+    for t in [0.5, 0.25, 0.75] {
+        let p = a + d * t;
+        if map.is_blocked(Cell::new(floor(p.x) as i32, floor(p.y) as i32)) {
+            return false;
+        }
+    }
+    segment_clear_walk(map, a, b)
+}
+
+/// [`segment_clear`] by the walk over every touched cell alone.
+fn segment_clear_walk(map: &CostMap, a: Vec2, b: Vec2) -> bool {
     touched_cells(a, b, |c| !map.is_blocked(c))
 }
 
@@ -365,6 +381,9 @@ fn visibility_search(map: &CostMap, nodes: &[Node], bound: f64, cfg: &PruneConfi
     let mut parent = vec![usize::MAX; n];
     let mut closed = vec![false; n];
     let mut open = BinaryHeap::new();
+    // Every node's straight-line distance to the goal, once (the scan below needs it for every
+    // pair it looks at).
+    let to_goal: Vec<f64> = nodes.iter().map(|v| (goal - v.at).length()).collect();
     g[0] = 0.0;
     open.push(Open { f: (goal - nodes[0].at).length(), node: 0 });
     let usable = |a: Vec2, b: Vec2| {
@@ -393,18 +412,17 @@ fn visibility_search(map: &CostMap, nodes: &[Node], bound: f64, cfg: &PruneConfi
             }
             let there = nodes[v];
             let d = there.at - here.at;
+            // The tangent tests are the cheapest and refuse about half the pairs.
+            if !(here.tangent_along(d) && there.tangent_along(d)) {
+                continue;
+            }
             let through = g[u] + d.length();
             // Nothing through `v` can help once it cannot beat the input or the goal's best so far.
             let ceiling = bound.min(g[1]);
-            if through < g[v] - 1e-12
-                && through + (goal - there.at).length() < ceiling - 1e-9
-                && here.tangent_along(d)
-                && there.tangent_along(d)
-                && usable(here.at, there.at)
-            {
+            if through < g[v] - 1e-12 && through + to_goal[v] < ceiling - 1e-9 && usable(here.at, there.at) {
                 g[v] = through;
                 parent[v] = u;
-                open.push(Open { f: through + (goal - there.at).length(), node: v });
+                open.push(Open { f: through + to_goal[v], node: v });
             }
         }
     }
@@ -539,6 +557,32 @@ mod tests {
             assert!(seen.bits.iter().all(|&b| b == 0) && seen.dirty.is_empty());
         }
         assert!(capped > 0, "no route hit the cap: the test lost half its cases");
+    }
+
+    #[test]
+    fn segment_clear_equals_the_walk_on_random_maps() {
+        use crate::prune::test_maps::{Rng, blob_map};
+        let mut rng = Rng(0xc1ea_5e67);
+        let (mut clear, mut blocked) = (0, 0);
+        for _ in 0..60 {
+            let (w, h) = (4 + rng.below(40) as u32, 4 + rng.below(40) as u32);
+            let (percent, inner) = (5 + rng.below(30), rng.below(2) as f64);
+            let map = blob_map(&mut rng, w, h, percent, inner, 1.0);
+            // Ends anywhere on and around the map, on grid lines and corners too (the probes'
+            // hardest cases), at quarter-cell and hundredth-cell positions.
+            let coord = |rng: &mut Rng, n: u32| {
+                let q = [4.0, 100.0][rng.below(2) as usize];
+                (rng.below(((n + 2) as f64 * q) as u64) as f64) / q - 1.0
+            };
+            for _ in 0..300 {
+                let a = Vec2::new(coord(&mut rng, w), coord(&mut rng, h));
+                let b = if rng.below(4) == 0 { a } else { Vec2::new(coord(&mut rng, w), coord(&mut rng, h)) };
+                let want = segment_clear_walk(&map, a, b);
+                assert_eq!(segment_clear(&map, a, b), want, "{a} → {b}");
+                if want { clear += 1 } else { blocked += 1 }
+            }
+        }
+        assert!(clear > 500 && blocked > 500, "{clear} clear, {blocked} blocked");
     }
 
     #[test]
