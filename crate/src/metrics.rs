@@ -142,10 +142,7 @@ pub const TURN_EPS_RAD: f64 = 1e-9;
 /// # Units
 /// `min_clearance_cells` in cells.
 pub fn shape(points: &[Vec2], map: &CostMap, min_clearance_cells: f64) -> PathMetrics {
-    let turns = turning_angles(points);
-    let interior = points.len().saturating_sub(2);
-    let total: f64 = turns.iter().sum();
-    let turning: Vec<f64> = turns.iter().copied().filter(|&t| t > TURN_EPS_RAD).collect();
+    let t = turns(points);
     PathMetrics {
         nodes: points.len(),
         length_cells: polyline_length(points),
@@ -153,14 +150,62 @@ pub fn shape(points: &[Vec2], map: &CostMap, min_clearance_cells: f64) -> PathMe
             (Some(a), Some(b)) => (*b - *a).length(),
             _ => 0.0,
         },
-        avg_turn_rad: if interior > 0 { total / interior as f64 } else { 0.0 },
-        avg_turn_turning_rad: if turning.is_empty() { 0.0 } else { turning.iter().sum::<f64>() / turning.len() as f64 },
-        turning_vertices: turning.len(),
+        avg_turn_rad: t.avg_turn_rad,
+        avg_turn_turning_rad: t.avg_turn_turning_rad,
+        turning_vertices: t.turning_vertices,
         risk_cost_cells: path_risk_cost(map, points),
-        max_turn_rad: turns.iter().copied().fold(0.0, f64::max),
-        total_turn_rad: total,
+        max_turn_rad: t.max_turn_rad,
+        total_turn_rad: t.total_turn_rad,
         min_clearance_cells,
         max_curvature_per_cell: None,
+    }
+}
+
+/// The turning measures of a polyline alone (the [`PathMetrics`] fields of the same names), for
+/// callers that need no length, clearance or risk cost (a spline's control polygon).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Turns {
+    /// See [`PathMetrics::avg_turn_rad`].
+    ///
+    /// # Units
+    /// Radians.
+    pub avg_turn_rad: f64,
+    /// See [`PathMetrics::avg_turn_turning_rad`].
+    ///
+    /// # Units
+    /// Radians.
+    pub avg_turn_turning_rad: f64,
+    /// See [`PathMetrics::turning_vertices`].
+    pub turning_vertices: usize,
+    /// See [`PathMetrics::max_turn_rad`].
+    ///
+    /// # Units
+    /// Radians.
+    pub max_turn_rad: f64,
+    /// See [`PathMetrics::total_turn_rad`].
+    ///
+    /// # Units
+    /// Radians.
+    pub total_turn_rad: f64,
+}
+
+/// The turning measures of a polyline (see the module docs for the definitions).
+pub fn turns(points: &[Vec2]) -> Turns {
+    let angles = turning_angles(points);
+    let interior = points.len().saturating_sub(2);
+    let total: f64 = angles.iter().sum();
+    let (mut turning_sum, mut turning) = (0.0, 0usize);
+    for &t in angles.iter().filter(|&&t| t > TURN_EPS_RAD) {
+        turning_sum += t;
+        turning += 1;
+    }
+    let max = angles.iter().copied().fold(0.0, f64::max);
+    Turns {
+        avg_turn_rad: if interior > 0 { total / interior as f64 } else { 0.0 },
+        avg_turn_turning_rad: if turning == 0 { 0.0 } else { turning_sum / turning as f64 },
+        turning_vertices: turning,
+        max_turn_rad: max,
+        total_turn_rad: total,
     }
 }
 

@@ -178,12 +178,14 @@ pub fn report_legs(legs: &[Leg], map: &CostMap, frame: GridFrame) -> PlanReport 
             // Length, clearance, risk cost and curvature of the curve itself; nodes and turning
             // angles at its control polygon (the paper's Table 1 counts a spline by its points).
             let mut m = metrics::polyline(&samples, map).report(res);
-            let poly = metrics::polyline(&control_points, map).report(res);
+            // Only the turning of the control polygon is reported: no clearance or risk cost
+            // is measured for it.
+            let poly = metrics::turns(&control_points);
             m.nodes = control;
-            m.avg_turn_deg = poly.avg_turn_deg;
-            m.avg_turn_turning_deg = poly.avg_turn_turning_deg;
+            m.avg_turn_deg = poly.avg_turn_rad.to_degrees();
+            m.avg_turn_turning_deg = poly.avg_turn_turning_rad.to_degrees();
             m.turning_vertices = poly.turning_vertices;
-            m.max_turn_deg = poly.max_turn_deg;
+            m.max_turn_deg = poly.max_turn_rad.to_degrees();
             m.max_curvature_per_m = curvature;
             spline.metrics = Some(m);
         }

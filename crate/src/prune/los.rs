@@ -115,6 +115,19 @@ pub fn segment_cells(a: Cell, b: Cell) -> Vec<Cell> {
 /// assert!(line_of_sight(&map, Cell::new(0, 0), Cell::new(2, 0), CornerRule::NoCutting));
 /// ```
 pub fn line_of_sight(map: &CostMap, a: Cell, b: Cell, corner: CornerRule) -> bool {
+    // The segment's midpoint, doubled: (a + b + 1) in each axis, in units of half cells. Unless
+    // it is a cell corner, the cell (⌊x/2⌋, ⌊y/2⌋) is one the walk enters: its centre, or a point
+    // of an edge the segment crosses (not along, since centres sit mid-cell). Most refused
+    // segments (refinement tries dozens per vertex) are refused by this one look.
+    let (x2, y2) = (a.x as i64 + b.x as i64 + 1, a.y as i64 + b.y as i64 + 1);
+    if (x2 % 2 != 0 || y2 % 2 != 0) && map.is_blocked(Cell::new(x2.div_euclid(2) as i32, y2.div_euclid(2) as i32)) {
+        return false;
+    }
+    line_of_sight_walk(map, a, b, corner)
+}
+
+/// [`line_of_sight`] by the walk over every cell alone.
+fn line_of_sight_walk(map: &CostMap, a: Cell, b: Cell, corner: CornerRule) -> bool {
     let rule = Neighbourhood { connectivity: Connectivity::Eight, corner };
     traverse(
         a,
@@ -409,6 +422,31 @@ mod tests {
             passes_mattered += usize::from(want.len() > 2);
         }
         assert!(passes_mattered > 20);
+    }
+
+    #[test]
+    fn line_of_sight_equals_the_walk_on_random_maps() {
+        use crate::prune::test_maps::{Rng, blob_map};
+        let mut rng = Rng(0x1a5e_5eed);
+        let (mut seen, mut refused) = (0, 0);
+        for _ in 0..60 {
+            let (w, h) = (4 + rng.below(40) as u32, 4 + rng.below(40) as u32);
+            let (percent, inner) = (5 + rng.below(30), rng.below(2) as f64);
+            let map = blob_map(&mut rng, w, h, percent, inner, 1.0);
+            for _ in 0..300 {
+                // Ends on and just off the map; a == b sometimes.
+                let cell =
+                    |rng: &mut Rng| Cell::new(rng.below(w as u64 + 2) as i32 - 1, rng.below(h as u64 + 2) as i32 - 1);
+                let a = cell(&mut rng);
+                let b = if rng.below(5) == 0 { a } else { cell(&mut rng) };
+                for rule in [CornerRule::NoCutting, CornerRule::CutIfOneFree, CornerRule::Always] {
+                    let want = line_of_sight_walk(&map, a, b, rule);
+                    assert_eq!(line_of_sight(&map, a, b, rule), want, "{a:?} → {b:?} {rule:?}");
+                    if want { seen += 1 } else { refused += 1 }
+                }
+            }
+        }
+        assert!(seen > 1000 && refused > 1000, "{seen} seen, {refused} refused");
     }
 
     #[test]

@@ -137,6 +137,15 @@ fn enters(a: Vec2, b: Vec2, c: Cell) -> bool {
     m.x > c.x as f64 + e && m.x < c.x as f64 + 1.0 - e && m.y > c.y as f64 + e && m.y < c.y as f64 + 1.0 - e
 }
 
+/// True when `a` and `b` lie in the same cell, both farther than a micro-cell from its edges:
+/// [`touched_cells`] then visits that cell only (its 1e-9 margin and rounding are far smaller).
+fn within_one_cell(a: Vec2, b: Vec2) -> bool {
+    const MARGIN: f64 = 1e-6;
+    let inside = |v: f64, c: i64| v - c as f64 > MARGIN && (c + 1) as f64 - v > MARGIN;
+    let (cx, cy) = (floor(a.x), floor(a.y));
+    inside(a.x, cx) && inside(b.x, cx) && inside(a.y, cy) && inside(b.y, cy)
+}
+
 /// Σ k(m) over the cells a polyline (continuous grid coordinates) enters, segment by segment,
 /// each segment's first cell excluded: the measure the search minimises (Eq. 4) and
 /// [`PruneConfig::keep_outer_cost`] compares. On segments between cell centres it equals the sum
@@ -147,6 +156,11 @@ fn enters(a: Vec2, b: Vec2, c: Cell) -> bool {
 pub fn polyline_risk_cost(map: &CostMap, points: &[Vec2]) -> f64 {
     let mut sum = 0.0;
     for w in points.windows(2) {
+        // A segment well inside one cell (most of a finely sampled curve's) touches that cell
+        // alone, which is its first and so not counted: nothing to walk.
+        if within_one_cell(w[0], w[1]) {
+            continue;
+        }
         let (x0, y0) = (floor(w[0].x), floor(w[0].y));
         touched_cells(w[0], w[1], |c| {
             if (c.x as i64, c.y as i64) != (x0, y0) && enters(w[0], w[1], c) {
@@ -583,6 +597,46 @@ mod tests {
             }
         }
         assert!(clear > 500 && blocked > 500, "{clear} clear, {blocked} blocked");
+    }
+
+    /// [`polyline_risk_cost`] without the one-cell shortcut: every segment walked.
+    fn polyline_risk_cost_walked(map: &CostMap, points: &[Vec2]) -> f64 {
+        let mut sum = 0.0;
+        for w in points.windows(2) {
+            let (x0, y0) = (floor(w[0].x), floor(w[0].y));
+            touched_cells(w[0], w[1], |c| {
+                if (c.x as i64, c.y as i64) != (x0, y0) && enters(w[0], w[1], c) {
+                    sum += map.k(c);
+                }
+                true
+            });
+        }
+        sum
+    }
+
+    #[test]
+    fn risk_cost_equals_the_walk_on_random_polylines() {
+        use crate::prune::test_maps::{Rng, blob_map};
+        let mut rng = Rng(0x7157_c057);
+        let mut shortcut = 0;
+        for _ in 0..60 {
+            let (w, h) = (6 + rng.below(30) as u32, 6 + rng.below(30) as u32);
+            let (percent, outer) = (5 + rng.below(20), 1.0 + rng.below(3) as f64);
+            let map = blob_map(&mut rng, w, h, percent, 0.0, outer);
+            // Fine steps (most inside one cell), on grid lines and a hair off them too.
+            let mut p = Vec2::new(rng.below(w as u64) as f64 + 0.5, rng.below(h as u64) as f64 + 0.5);
+            let mut pts = vec![p];
+            for _ in 0..200 {
+                let q = [1e3, 1e7, 4.0][rng.below(3) as usize];
+                let step = |rng: &mut Rng| (rng.below(601) as f64 - 300.0) / 1000.0;
+                p = p + Vec2::new(step(&mut rng), step(&mut rng));
+                p = Vec2::new((p.x * q).round() / q, (p.y * q).round() / q);
+                shortcut += usize::from(within_one_cell(pts[pts.len() - 1], p));
+                pts.push(p);
+            }
+            assert_eq!(polyline_risk_cost(&map, &pts), polyline_risk_cost_walked(&map, &pts));
+        }
+        assert!(shortcut > 1000, "{shortcut}");
     }
 
     #[test]
