@@ -780,14 +780,29 @@ pub fn smooth(
         let samples = spline.sample_by_arc_length(cfg.sample_spacing_m);
         let mut bump = vec![false; n];
         if cfg.enforce_clearance {
+            // Whether each span is straight, looked at once per span.
+            let mut straight: Vec<Option<bool>> = vec![None; ctrl.len()];
+            let mut on_straight_leg = |k: usize| {
+                cfg.mode == SplineMode::Corners
+                    && *straight[k].get_or_insert_with(|| span_is_straight(&ctrl, k, spline.degree()))
+            };
             for s in &samples {
+                // A sample on a straight leg counts for nothing whatever its clearance (below), so
+                // where the O(1) bound leaves its clearance in doubt the span is looked at first:
+                // a far cheaper question than the exact query.
+                if cfg.mode == SplineMode::Corners
+                    && field.clearance_lower_bound_m(s.pos) < required_clearance_m - 1e-9
+                    && on_straight_leg(spline.span(s.u))
+                {
+                    continue;
+                }
                 // Exact only where it matters: below the required clearance.
                 let c = field.clearance_and_gradient_below(s.pos, required_clearance_m).0;
                 if c >= required_clearance_m - 1e-9 {
                     continue;
                 }
                 let k = spline.span(s.u);
-                if cfg.mode == SplineMode::Corners && span_is_straight(&ctrl, k, spline.degree()) {
+                if on_straight_leg(k) {
                     // On a straight leg: the pruned polyline itself, which no transition changes.
                     continue;
                 }

@@ -73,6 +73,11 @@ pub fn refine(map: &CostMap, points: &[Cell], corner: CornerRule, cfg: &PruneCon
             for dy in -r..=r {
                 for dx in -r..=r {
                     let c = here.offset(dx, dy);
+                    // Most candidates are no shorter: the square roots tell without the two
+                    // (costlier) hypot calls whose sum decides (see `surely_no_shorter`).
+                    if surely_no_shorter(prev, c, next, best.0 - 1e-9) {
+                        continue;
+                    }
                     let len = dist(prev, c) + dist(c, next);
                     if len >= best.0 - 1e-9 || map.is_blocked(c) || !ok(prev, c) || !ok(c, next) {
                         continue;
@@ -101,6 +106,19 @@ pub fn refine(map: &CostMap, points: &[Cell], corner: CornerRule, cfg: &PruneCon
         }
     }
     pts
+}
+
+/// True when the path `a → c → b` through cell centres is certainly at least `limit` long by
+/// `f64::hypot`'s measure: its length by plain square roots (of exact integers, so correctly
+/// rounded) clears `limit` by far more than the two hypot results can differ from them (an ulp
+/// or two each).
+fn surely_no_shorter(a: Cell, c: Cell, b: Cell, limit: f64) -> bool {
+    let sq = |p: Cell, q: Cell| {
+        let (dx, dy) = ((p.x - q.x) as f64, (p.y - q.y) as f64);
+        (dx * dx + dy * dy).sqrt()
+    };
+    let approx = sq(a, c) + sq(c, b);
+    approx - 1e-12 * approx.max(1.0) >= limit
 }
 
 #[cfg(test)]
@@ -169,6 +187,25 @@ mod tests {
             }
         }
         pts
+    }
+
+    #[test]
+    fn surely_no_shorter_never_contradicts_hypot() {
+        let mut rng = Rng(0x5a5a_1234);
+        let mut decided = 0;
+        for _ in 0..200_000 {
+            let cell = |rng: &mut Rng| Cell::new(rng.below(3000) as i32 - 1500, rng.below(3000) as i32 - 1500);
+            let (a, c, b) = (cell(&mut rng), cell(&mut rng), cell(&mut rng));
+            let h = |p: Cell, q: Cell| ((p.x - q.x) as f64).hypot((p.y - q.y) as f64);
+            let len = h(a, c) + h(c, b);
+            // Limits right at the length (the hard case) and around it.
+            let limit = len * (1.0 + [0.0, 1e-15, -1e-15, 1e-9, -1e-9][rng.below(5) as usize]);
+            if surely_no_shorter(a, c, b, limit) {
+                assert!(len >= limit, "{a:?} {c:?} {b:?}: {len} < {limit}");
+                decided += 1;
+            }
+        }
+        assert!(decided > 10_000);
     }
 
     #[test]
