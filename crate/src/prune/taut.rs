@@ -398,6 +398,11 @@ fn visibility_search(map: &CostMap, nodes: &[Node], bound: f64, cfg: &PruneConfi
     // Every node's straight-line distance to the goal, once (the scan below needs it for every
     // pair it looks at).
     let to_goal: Vec<f64> = nodes.iter().map(|v| (goal - v.at).length()).collect();
+    // The nodes other than the start and the goal that are not closed yet, in no set order:
+    // each scan looks at these alone (a closed node is never improved).
+    let mut others: Vec<usize> = (2..n).collect();
+    // Where each of them sits in `others`.
+    let mut slot: Vec<usize> = (0..n).map(|v| v.saturating_sub(2)).collect();
     g[0] = 0.0;
     open.push(Open { f: (goal - nodes[0].at).length(), node: 0 });
     let usable = |a: Vec2, b: Vec2| {
@@ -419,11 +424,19 @@ fn visibility_search(map: &CostMap, nodes: &[Node], bound: f64, cfg: &PruneConfi
             return Some(path);
         }
         closed[u] = true;
-        let here = nodes[u];
-        for v in 0..n {
-            if closed[v] {
-                continue;
+        if u >= 2 {
+            let at = slot[u];
+            others.swap_remove(at);
+            if let Some(&moved) = others.get(at) {
+                slot[moved] = at;
             }
+        }
+        let here = nodes[u];
+        // The goal first, then the other nodes not closed yet. Only a better path to the goal
+        // (through the ceiling) changes what another node's test decides, so looking at them in
+        // any order after it decides the same (the open list pops by (f, node) whatever the
+        // order of the pushes).
+        for v in std::iter::once(1).filter(|&v| !closed[v]).chain(others.iter().copied()) {
             let there = nodes[v];
             let d = there.at - here.at;
             // The tangent tests are the cheapest and refuse about half the pairs.
@@ -637,6 +650,87 @@ mod tests {
             assert_eq!(polyline_risk_cost(&map, &pts), polyline_risk_cost_walked(&map, &pts));
         }
         assert!(shortcut > 1000, "{shortcut}");
+    }
+
+    /// The visibility search as first written: every node looked at from every closed one, in
+    /// index order (the reference for the scan over the nodes not closed yet).
+    fn visibility_search_reference(map: &CostMap, nodes: &[Node], bound: f64, cfg: &PruneConfig) -> Option<Vec<Vec2>> {
+        let n = nodes.len();
+        let goal = nodes[1].at;
+        let mut g = vec![f64::INFINITY; n];
+        let mut parent = vec![usize::MAX; n];
+        let mut closed = vec![false; n];
+        let mut open = BinaryHeap::new();
+        g[0] = 0.0;
+        open.push(Open { f: (goal - nodes[0].at).length(), node: 0 });
+        let usable = |a: Vec2, b: Vec2| {
+            segment_clear_walk(map, a, b)
+                && (cfg.min_clearance_cells <= 0.0 || clearance::segment_keeps(map, a, b, cfg.min_clearance_cells))
+        };
+        while let Some(Open { node: u, .. }) = open.pop() {
+            if closed[u] {
+                continue;
+            }
+            if u == 1 {
+                let mut path = vec![goal];
+                let mut at = 1;
+                while at != 0 {
+                    at = parent[at];
+                    path.push(nodes[at].at);
+                }
+                path.reverse();
+                return Some(path);
+            }
+            closed[u] = true;
+            let here = nodes[u];
+            for v in 0..n {
+                if closed[v] {
+                    continue;
+                }
+                let there = nodes[v];
+                let d = there.at - here.at;
+                let through = g[u] + d.length();
+                let ceiling = bound.min(g[1]);
+                if through < g[v] - 1e-12
+                    && through + (goal - there.at).length() < ceiling - 1e-9
+                    && here.tangent_along(d)
+                    && there.tangent_along(d)
+                    && usable(here.at, there.at)
+                {
+                    g[v] = through;
+                    parent[v] = u;
+                    open.push(Open { f: through + (goal - there.at).length(), node: v });
+                }
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn visibility_search_equals_the_reference_on_random_maps() {
+        use crate::prune::test_maps::{Rng, blob_map, random_path};
+        let mut rng = Rng(0x7a07_5ea2);
+        let mut shorter = 0;
+        for round in 0..150 {
+            let (w, h) = (8 + rng.below(50) as u32, 8 + rng.below(50) as u32);
+            let (percent, inner) = (5 + rng.below(25), rng.below(2) as f64);
+            let map = blob_map(&mut rng, w, h, percent, inner, 2.0);
+            let mut seen = SeenPoints::new(&map);
+            let Some(path) = random_path(&mut rng, &map) else { continue };
+            let route: Vec<Vec2> = path.iter().step_by(1 + rng.below(4) as usize).map(|&c| cell_point(c)).collect();
+            if route.len() < 3 {
+                continue;
+            }
+            let r = rng.below(MAX_CORRIDOR_CELLS as u64 + 1) as i32;
+            let Some(nodes) = corridor_candidates(&map, &route, r, CORNER_MARGIN_CELLS, &mut seen) else { continue };
+            let cfg =
+                PruneConfig { min_clearance_cells: [0.0, 0.0, 1.2][rng.below(3) as usize], ..PruneConfig::default() };
+            let bound = [polyline_length(&route), f64::INFINITY][rng.below(2) as usize];
+            let want = visibility_search_reference(&map, &nodes, bound, &cfg);
+            assert_eq!(visibility_search(&map, &nodes, bound, &cfg), want, "round {round}");
+            shorter += usize::from(want.is_some_and(|p| polyline_length(&p) < polyline_length(&route) - 1e-9));
+        }
+        assert!(shorter > 20, "only {shorter} searches found a shorter path");
     }
 
     #[test]
