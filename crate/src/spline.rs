@@ -379,7 +379,6 @@ impl BSpline {
         let mut table = ArcTable {
             us: Vec::with_capacity(spans * ARC_STEPS_PER_SPAN + 1),
             ss: Vec::with_capacity(spans * ARC_STEPS_PER_SPAN + 1),
-            span: Vec::with_capacity(spans * ARC_STEPS_PER_SPAN),
             polys: Vec::with_capacity(spans),
         };
         table.us.push(0.0);
@@ -398,7 +397,6 @@ impl BSpline {
                 prev_u = u;
                 table.us.push(u);
                 table.ss.push(prev_s);
-                table.span.push(table.polys.len() - 1);
             }
         }
         table
@@ -440,7 +438,7 @@ impl BSpline {
                 curvature_per_m,
             }
         };
-        if total.is_nan() || total <= 0.0 || spacing_m.is_nan() || spacing_m <= 0.0 || table.span.is_empty() {
+        if total.is_nan() || total <= 0.0 || spacing_m.is_nan() || spacing_m <= 0.0 || table.polys.is_empty() {
             return vec![sample(table.polys.first(), 0.0, 0.0)];
         }
         let count = (total / spacing_m).ceil().max(1.0) as usize;
@@ -451,7 +449,8 @@ impl BSpline {
             while idx + 2 < ss.len() && ss[idx + 1] < s {
                 idx += 1;
             }
-            let poly = &table.polys[table.span[idx]];
+            // Every span of positive length has its ARC_STEPS_PER_SPAN intervals, in order.
+            let poly = &table.polys[idx / ARC_STEPS_PER_SPAN];
             let (u0, u1, s0, s1) = (us[idx], us[idx + 1], ss[idx], ss[idx + 1]);
             let mut u = if s1 > s0 { u0 + (u1 - u0) * ((s - s0) / (s1 - s0)).clamp(0.0, 1.0) } else { u0 };
             // Newton steps on s(u) − s = 0 within the table interval.
@@ -487,9 +486,8 @@ struct ArcTable {
     /// # Units
     /// Metres.
     ss: Vec<f64>,
-    /// For the interval `us[i]..us[i + 1]`, its span's index in `polys`.
-    span: Vec<usize>,
-    /// The polynomials of the spans of positive length, in order.
+    /// The polynomials of the spans of positive length, in order: interval `us[i]..us[i + 1]`
+    /// lies in span `polys[i / ARC_STEPS_PER_SPAN]`.
     polys: Vec<SpanPoly>,
 }
 
