@@ -146,6 +146,16 @@ fn within_one_cell(a: Vec2, b: Vec2) -> bool {
     inside(a.x, cx) && inside(b.x, cx) && inside(a.y, cy) && inside(b.y, cy)
 }
 
+/// The cell `b` is the centre of when `a → b` is a move to one of the 8 neighbours between
+/// cell centres.
+fn grid_move_target(a: Vec2, b: Vec2) -> Option<Cell> {
+    let centre = |v: f64| v - floor(v) as f64 == 0.5;
+    let step = |d: f64| d == 0.0 || d.abs() == 1.0;
+    let d = b - a;
+    (centre(a.x) && centre(a.y) && centre(b.x) && centre(b.y) && step(d.x) && step(d.y) && d != Vec2::ZERO)
+        .then(|| Cell::new(floor(b.x) as i32, floor(b.y) as i32))
+}
+
 /// Σ k(m) over the cells a polyline (continuous grid coordinates) enters, segment by segment,
 /// each segment's first cell excluded: the measure the search minimises (Eq. 4) and
 /// [`PruneConfig::keep_outer_cost`] compares. On segments between cell centres it equals the sum
@@ -159,6 +169,13 @@ pub fn polyline_risk_cost(map: &CostMap, points: &[Vec2]) -> f64 {
         // A segment well inside one cell (most of a finely sampled curve's) touches that cell
         // alone, which is its first and so not counted: nothing to walk.
         if within_one_cell(w[0], w[1]) {
+            continue;
+        }
+        // A grid move between cell centres (a search path's every segment) enters the cell it
+        // goes to alone: the cells beside a straight move share only an edge with it, those
+        // beside a diagonal one only a corner.
+        if let Some(c) = grid_move_target(w[0], w[1]) {
+            sum += map.k(c);
             continue;
         }
         let (x0, y0) = (floor(w[0].x), floor(w[0].y));
@@ -631,7 +648,7 @@ mod tests {
     fn risk_cost_equals_the_walk_on_random_polylines() {
         use crate::prune::test_maps::{Rng, blob_map};
         let mut rng = Rng(0x7157_c057);
-        let mut shortcut = 0;
+        let (mut shortcut, mut moves) = (0, 0);
         for _ in 0..60 {
             let (w, h) = (6 + rng.below(30) as u32, 6 + rng.below(30) as u32);
             let (percent, outer) = (5 + rng.below(20), 1.0 + rng.below(3) as f64);
@@ -648,8 +665,19 @@ mod tests {
                 pts.push(p);
             }
             assert_eq!(polyline_risk_cost(&map, &pts), polyline_risk_cost_walked(&map, &pts));
+            // Grid paths between cell centres, with a longer jump now and then, on and off the map.
+            let mut c = Cell::new(rng.below(w as u64) as i32, rng.below(h as u64) as i32);
+            let mut centres = vec![cell_point(c)];
+            for _ in 0..200 {
+                let reach = if rng.below(10) == 0 { 4 } else { 1 };
+                let step = |rng: &mut Rng| rng.below(2 * reach + 1) as i32 - reach as i32;
+                c = c.offset(step(&mut rng), step(&mut rng));
+                moves += usize::from(grid_move_target(centres[centres.len() - 1], cell_point(c)).is_some());
+                centres.push(cell_point(c));
+            }
+            assert_eq!(polyline_risk_cost(&map, &centres), polyline_risk_cost_walked(&map, &centres));
         }
-        assert!(shortcut > 1000, "{shortcut}");
+        assert!(shortcut > 1000 && moves > 5000, "{shortcut} {moves}");
     }
 
     /// The visibility search as first written: every node looked at from every closed one, in
