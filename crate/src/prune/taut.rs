@@ -659,7 +659,7 @@ mod tests {
             for _ in 0..200 {
                 let q = [1e3, 1e7, 4.0][rng.below(3) as usize];
                 let step = |rng: &mut Rng| (rng.below(601) as f64 - 300.0) / 1000.0;
-                p = p + Vec2::new(step(&mut rng), step(&mut rng));
+                p += Vec2::new(step(&mut rng), step(&mut rng));
                 p = Vec2::new((p.x * q).round() / q, (p.y * q).round() / q);
                 shortcut += usize::from(within_one_cell(pts[pts.len() - 1], p));
                 pts.push(p);
