@@ -414,7 +414,7 @@ impl BSpline {
     /// (both included; a single sample for a curve of zero length).
     ///
     /// Each sample's parameter solves `s(u) = s` by Newton steps inside one interval of the
-    /// arc-length table, and the curve is evaluated from its span's power form ([`SpanPoly`]):
+    /// arc-length table, and the curve is evaluated from its span's power form (`c0 + c1 t + c2 t² + c3 t³`):
     /// the same values as de Boor's algorithm up to rounding, at a fraction of its cost.
     pub fn sample_by_arc_length(&self, spacing_m: f64) -> Vec<Sample> {
         let table = self.arc_table();
