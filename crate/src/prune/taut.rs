@@ -93,6 +93,22 @@ pub fn touched_cells(a: Vec2, b: Vec2, mut f: impl FnMut(Cell) -> bool) -> bool 
 /// assert!(segment_clear(&map, Vec2::new(0.5, 0.5), Vec2::new(0.99, 0.99)));
 /// ```
 pub fn segment_clear(map: &CostMap, a: Vec2, b: Vec2) -> bool {
+    // Most segments the visibility search asks about cross a wall somewhere in their middle:
+    // a few probes find it without walking from one end. Each probe's cell is one
+    // [`touched_cells`] visits (the probe lies on the segment to within rounding, far inside
+    // its 1e-9 margin), so a blocked probe means a blocked segment and the answer is the walk's.
+    let d = b - a;
+    for t in [0.5, 0.25, 0.75] {
+        let p = a + d * t;
+        if map.is_blocked(Cell::new(floor(p.x) as i32, floor(p.y) as i32)) {
+            return false;
+        }
+    }
+    segment_clear_walk(map, a, b)
+}
+
+/// [`segment_clear`] by the walk over every touched cell alone.
+fn segment_clear_walk(map: &CostMap, a: Vec2, b: Vec2) -> bool {
     touched_cells(a, b, |c| !map.is_blocked(c))
 }
 
@@ -121,6 +137,25 @@ fn enters(a: Vec2, b: Vec2, c: Cell) -> bool {
     m.x > c.x as f64 + e && m.x < c.x as f64 + 1.0 - e && m.y > c.y as f64 + e && m.y < c.y as f64 + 1.0 - e
 }
 
+/// True when `a` and `b` lie in the same cell, both farther than a micro-cell from its edges:
+/// [`touched_cells`] then visits that cell only (its 1e-9 margin and rounding are far smaller).
+fn within_one_cell(a: Vec2, b: Vec2) -> bool {
+    const MARGIN: f64 = 1e-6;
+    let inside = |v: f64, c: i64| v - c as f64 > MARGIN && (c + 1) as f64 - v > MARGIN;
+    let (cx, cy) = (floor(a.x), floor(a.y));
+    inside(a.x, cx) && inside(b.x, cx) && inside(a.y, cy) && inside(b.y, cy)
+}
+
+/// The cell `b` is the centre of when `a → b` is a move to one of the 8 neighbours between
+/// cell centres.
+fn grid_move_target(a: Vec2, b: Vec2) -> Option<Cell> {
+    let centre = |v: f64| v - floor(v) as f64 == 0.5;
+    let step = |d: f64| d == 0.0 || d.abs() == 1.0;
+    let d = b - a;
+    (centre(a.x) && centre(a.y) && centre(b.x) && centre(b.y) && step(d.x) && step(d.y) && d != Vec2::ZERO)
+        .then(|| Cell::new(floor(b.x) as i32, floor(b.y) as i32))
+}
+
 /// Σ k(m) over the cells a polyline (continuous grid coordinates) enters, segment by segment,
 /// each segment's first cell excluded: the measure the search minimises (Eq. 4) and
 /// [`PruneConfig::keep_outer_cost`] compares. On segments between cell centres it equals the sum
@@ -131,6 +166,18 @@ fn enters(a: Vec2, b: Vec2, c: Cell) -> bool {
 pub fn polyline_risk_cost(map: &CostMap, points: &[Vec2]) -> f64 {
     let mut sum = 0.0;
     for w in points.windows(2) {
+        // A segment well inside one cell (most of a finely sampled curve's) touches that cell
+        // alone, which is its first and so not counted: nothing to walk.
+        if within_one_cell(w[0], w[1]) {
+            continue;
+        }
+        // A grid move between cell centres (a search path's every segment) enters the cell it
+        // goes to alone: the cells beside a straight move share only an edge with it, those
+        // beside a diagonal one only a corner.
+        if let Some(c) = grid_move_target(w[0], w[1]) {
+            sum += map.k(c);
+            continue;
+        }
         let (x0, y0) = (floor(w[0].x), floor(w[0].y));
         touched_cells(w[0], w[1], |c| {
             if (c.x as i64, c.y as i64) != (x0, y0) && enters(w[0], w[1], c) {
@@ -365,6 +412,14 @@ fn visibility_search(map: &CostMap, nodes: &[Node], bound: f64, cfg: &PruneConfi
     let mut parent = vec![usize::MAX; n];
     let mut closed = vec![false; n];
     let mut open = BinaryHeap::new();
+    // Every node's straight-line distance to the goal, once (the scan below needs it for every
+    // pair it looks at).
+    let to_goal: Vec<f64> = nodes.iter().map(|v| (goal - v.at).length()).collect();
+    // The nodes other than the start and the goal that are not closed yet, in no set order:
+    // each scan looks at these alone (a closed node is never improved).
+    let mut others: Vec<usize> = (2..n).collect();
+    // Where each of them sits in `others`.
+    let mut slot: Vec<usize> = (0..n).map(|v| v.saturating_sub(2)).collect();
     g[0] = 0.0;
     open.push(Open { f: (goal - nodes[0].at).length(), node: 0 });
     let usable = |a: Vec2, b: Vec2| {
@@ -386,25 +441,32 @@ fn visibility_search(map: &CostMap, nodes: &[Node], bound: f64, cfg: &PruneConfi
             return Some(path);
         }
         closed[u] = true;
-        let here = nodes[u];
-        for v in 0..n {
-            if closed[v] {
-                continue;
+        if u >= 2 {
+            let at = slot[u];
+            others.swap_remove(at);
+            if let Some(&moved) = others.get(at) {
+                slot[moved] = at;
             }
+        }
+        let here = nodes[u];
+        // The goal first, then the other nodes not closed yet. Only a better path to the goal
+        // (through the ceiling) changes what another node's test decides, so looking at them in
+        // any order after it decides the same (the open list pops by (f, node) whatever the
+        // order of the pushes).
+        for v in std::iter::once(1).filter(|&v| !closed[v]).chain(others.iter().copied()) {
             let there = nodes[v];
             let d = there.at - here.at;
+            // The tangent tests are the cheapest and refuse about half the pairs.
+            if !(here.tangent_along(d) && there.tangent_along(d)) {
+                continue;
+            }
             let through = g[u] + d.length();
             // Nothing through `v` can help once it cannot beat the input or the goal's best so far.
             let ceiling = bound.min(g[1]);
-            if through < g[v] - 1e-12
-                && through + (goal - there.at).length() < ceiling - 1e-9
-                && here.tangent_along(d)
-                && there.tangent_along(d)
-                && usable(here.at, there.at)
-            {
+            if through < g[v] - 1e-12 && through + to_goal[v] < ceiling - 1e-9 && usable(here.at, there.at) {
                 g[v] = through;
                 parent[v] = u;
-                open.push(Open { f: through + (goal - there.at).length(), node: v });
+                open.push(Open { f: through + to_goal[v], node: v });
             }
         }
     }
@@ -539,6 +601,164 @@ mod tests {
             assert!(seen.bits.iter().all(|&b| b == 0) && seen.dirty.is_empty());
         }
         assert!(capped > 0, "no route hit the cap: the test lost half its cases");
+    }
+
+    #[test]
+    fn segment_clear_equals_the_walk_on_random_maps() {
+        use crate::prune::test_maps::{Rng, blob_map};
+        let mut rng = Rng(0xc1ea_5e67);
+        let (mut clear, mut blocked) = (0, 0);
+        for _ in 0..60 {
+            let (w, h) = (4 + rng.below(40) as u32, 4 + rng.below(40) as u32);
+            let (percent, inner) = (5 + rng.below(30), rng.below(2) as f64);
+            let map = blob_map(&mut rng, w, h, percent, inner, 1.0);
+            // Ends anywhere on and around the map, on grid lines and corners too (the probes'
+            // hardest cases), at quarter-cell and hundredth-cell positions.
+            let coord = |rng: &mut Rng, n: u32| {
+                let q = [4.0, 100.0][rng.below(2) as usize];
+                (rng.below(((n + 2) as f64 * q) as u64) as f64) / q - 1.0
+            };
+            for _ in 0..300 {
+                let a = Vec2::new(coord(&mut rng, w), coord(&mut rng, h));
+                let b = if rng.below(4) == 0 { a } else { Vec2::new(coord(&mut rng, w), coord(&mut rng, h)) };
+                let want = segment_clear_walk(&map, a, b);
+                assert_eq!(segment_clear(&map, a, b), want, "{a} → {b}");
+                if want { clear += 1 } else { blocked += 1 }
+            }
+        }
+        assert!(clear > 500 && blocked > 500, "{clear} clear, {blocked} blocked");
+    }
+
+    /// [`polyline_risk_cost`] without the one-cell shortcut: every segment walked.
+    fn polyline_risk_cost_walked(map: &CostMap, points: &[Vec2]) -> f64 {
+        let mut sum = 0.0;
+        for w in points.windows(2) {
+            let (x0, y0) = (floor(w[0].x), floor(w[0].y));
+            touched_cells(w[0], w[1], |c| {
+                if (c.x as i64, c.y as i64) != (x0, y0) && enters(w[0], w[1], c) {
+                    sum += map.k(c);
+                }
+                true
+            });
+        }
+        sum
+    }
+
+    #[test]
+    fn risk_cost_equals_the_walk_on_random_polylines() {
+        use crate::prune::test_maps::{Rng, blob_map};
+        let mut rng = Rng(0x7157_c057);
+        let (mut shortcut, mut moves) = (0, 0);
+        for _ in 0..60 {
+            let (w, h) = (6 + rng.below(30) as u32, 6 + rng.below(30) as u32);
+            let (percent, outer) = (5 + rng.below(20), 1.0 + rng.below(3) as f64);
+            let map = blob_map(&mut rng, w, h, percent, 0.0, outer);
+            // Fine steps (most inside one cell), on grid lines and a hair off them too.
+            let mut p = Vec2::new(rng.below(w as u64) as f64 + 0.5, rng.below(h as u64) as f64 + 0.5);
+            let mut pts = vec![p];
+            for _ in 0..200 {
+                let q = [1e3, 1e7, 4.0][rng.below(3) as usize];
+                let step = |rng: &mut Rng| (rng.below(601) as f64 - 300.0) / 1000.0;
+                p += Vec2::new(step(&mut rng), step(&mut rng));
+                p = Vec2::new((p.x * q).round() / q, (p.y * q).round() / q);
+                shortcut += usize::from(within_one_cell(pts[pts.len() - 1], p));
+                pts.push(p);
+            }
+            assert_eq!(polyline_risk_cost(&map, &pts), polyline_risk_cost_walked(&map, &pts));
+            // Grid paths between cell centres, with a longer jump now and then, on and off the map.
+            let mut c = Cell::new(rng.below(w as u64) as i32, rng.below(h as u64) as i32);
+            let mut centres = vec![cell_point(c)];
+            for _ in 0..200 {
+                let reach = if rng.below(10) == 0 { 4 } else { 1 };
+                let step = |rng: &mut Rng| rng.below(2 * reach + 1) as i32 - reach as i32;
+                c = c.offset(step(&mut rng), step(&mut rng));
+                moves += usize::from(grid_move_target(centres[centres.len() - 1], cell_point(c)).is_some());
+                centres.push(cell_point(c));
+            }
+            assert_eq!(polyline_risk_cost(&map, &centres), polyline_risk_cost_walked(&map, &centres));
+        }
+        assert!(shortcut > 1000 && moves > 5000, "{shortcut} {moves}");
+    }
+
+    /// The visibility search as first written: every node looked at from every closed one, in
+    /// index order (the reference for the scan over the nodes not closed yet).
+    fn visibility_search_reference(map: &CostMap, nodes: &[Node], bound: f64, cfg: &PruneConfig) -> Option<Vec<Vec2>> {
+        let n = nodes.len();
+        let goal = nodes[1].at;
+        let mut g = vec![f64::INFINITY; n];
+        let mut parent = vec![usize::MAX; n];
+        let mut closed = vec![false; n];
+        let mut open = BinaryHeap::new();
+        g[0] = 0.0;
+        open.push(Open { f: (goal - nodes[0].at).length(), node: 0 });
+        let usable = |a: Vec2, b: Vec2| {
+            segment_clear_walk(map, a, b)
+                && (cfg.min_clearance_cells <= 0.0 || clearance::segment_keeps(map, a, b, cfg.min_clearance_cells))
+        };
+        while let Some(Open { node: u, .. }) = open.pop() {
+            if closed[u] {
+                continue;
+            }
+            if u == 1 {
+                let mut path = vec![goal];
+                let mut at = 1;
+                while at != 0 {
+                    at = parent[at];
+                    path.push(nodes[at].at);
+                }
+                path.reverse();
+                return Some(path);
+            }
+            closed[u] = true;
+            let here = nodes[u];
+            for v in 0..n {
+                if closed[v] {
+                    continue;
+                }
+                let there = nodes[v];
+                let d = there.at - here.at;
+                let through = g[u] + d.length();
+                let ceiling = bound.min(g[1]);
+                if through < g[v] - 1e-12
+                    && through + (goal - there.at).length() < ceiling - 1e-9
+                    && here.tangent_along(d)
+                    && there.tangent_along(d)
+                    && usable(here.at, there.at)
+                {
+                    g[v] = through;
+                    parent[v] = u;
+                    open.push(Open { f: through + (goal - there.at).length(), node: v });
+                }
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn visibility_search_equals_the_reference_on_random_maps() {
+        use crate::prune::test_maps::{Rng, blob_map, random_path};
+        let mut rng = Rng(0x7a07_5ea2);
+        let mut shorter = 0;
+        for round in 0..150 {
+            let (w, h) = (8 + rng.below(50) as u32, 8 + rng.below(50) as u32);
+            let (percent, inner) = (5 + rng.below(25), rng.below(2) as f64);
+            let map = blob_map(&mut rng, w, h, percent, inner, 2.0);
+            let mut seen = SeenPoints::new(&map);
+            let Some(path) = random_path(&mut rng, &map) else { continue };
+            let route: Vec<Vec2> = path.iter().step_by(1 + rng.below(4) as usize).map(|&c| cell_point(c)).collect();
+            if route.len() < 3 {
+                continue;
+            }
+            let r = rng.below(MAX_CORRIDOR_CELLS as u64 + 1) as i32;
+            let Some(nodes) = corridor_candidates(&map, &route, r, CORNER_MARGIN_CELLS, &mut seen) else { continue };
+            let cfg =
+                PruneConfig { min_clearance_cells: [0.0, 0.0, 1.2][rng.below(3) as usize], ..PruneConfig::default() };
+            let bound = [polyline_length(&route), f64::INFINITY][rng.below(2) as usize];
+            let want = visibility_search_reference(&map, &nodes, bound, &cfg);
+            assert_eq!(visibility_search(&map, &nodes, bound, &cfg), want, "round {round}");
+            shorter += usize::from(want.is_some_and(|p| polyline_length(&p) < polyline_length(&route) - 1e-9));
+        }
+        assert!(shorter > 20, "only {shorter} searches found a shorter path");
     }
 
     #[test]
