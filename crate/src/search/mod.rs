@@ -394,8 +394,9 @@ pub fn find_path_with(
     check_endpoint(w, h, |c| map.zone(c), "start", start)?;
     check_endpoint(w, h, |c| map.zone(c), "goal", goal)?;
     let mut view = ctx.view.take().unwrap_or_default();
-    if !view.matches(map) {
-        view.rebuild(map);
+    view.sync(map);
+    if matches!(cfg.algorithm, Algorithm::Jps | Algorithm::JpsUniform | Algorithm::ThetaStar) {
+        view.ensure_lines();
     }
     if cfg.algorithm == Algorithm::Jps && cfg.neighbourhood.connectivity == Connectivity::Eight {
         view.ensure_boundary(map.costs(), cfg.neighbourhood.corner);

@@ -7,7 +7,6 @@
 //! search modules import it and never each other in a circle.
 
 use crate::grid::{CornerRule, MOVES};
-use crate::risk::CostMap;
 
 /// Legal-move bytes for each corner rule, indexed by the byte of free neighbours (bit b = MOVES[b]).
 pub(crate) static LEGAL: [[u8; 256]; 3] =
@@ -55,43 +54,6 @@ pub(crate) fn corner_index(corner: CornerRule) -> usize {
 /// Index of the `MOVES` entry (`dx`, `dy`) (0 for an offset that is not a move).
 pub(crate) fn move_index(dx: i32, dy: i32) -> usize {
     MOVES.iter().position(|&m| m == (dx, dy)).unwrap_or(0)
-}
-
-/// The byte of free neighbours of cell `i` = (`x`, `y`) (bit b set when MOVES[b] leads to a cell
-/// on the map that is neither obstacle nor inner zone).
-#[inline(always)]
-pub(crate) fn free_mask(map: &CostMap, i: usize, x: usize, y: usize) -> u8 {
-    let zones = map.zones();
-    let w = map.width() as usize;
-    let h = map.height() as usize;
-    let free = |j: usize| ((zones[j] as u8) < 2) as u8;
-    let (l, r, u, d) = (x > 0, x + 1 < w, y > 0, y + 1 < h);
-    let mut m = 0u8;
-    if r {
-        m |= free(i + 1);
-        if d {
-            m |= free(i + w + 1) << 4;
-        }
-        if u {
-            m |= free(i - w + 1) << 7;
-        }
-    }
-    if l {
-        m |= free(i - 1) << 2;
-        if d {
-            m |= free(i + w - 1) << 5;
-        }
-        if u {
-            m |= free(i - w - 1) << 6;
-        }
-    }
-    if d {
-        m |= free(i + w) << 1;
-    }
-    if u {
-        m |= free(i - w) << 3;
-    }
-    m
 }
 
 #[cfg(test)]

@@ -6,14 +6,25 @@
 //! query, g while open, −g (the sign bit set) once closed. One 8-byte read and one compare,
 //! `ng < word`, then tell whether a move improves an open cell; a closed cell never passes since
 //! ng ≥ 0 > −g (and ng < −0.0 is false too). Half the 16-byte stamped record used before, so a
-//! query's working set takes half the cache lines: about 7 % faster on brc202d.
+//! query's working set takes half the cache lines: about 7 % faster on brc202d. The word is stored
+//! with the bits of +∞ flipped ([`UNREACHED`] is then 0), so a context growing to a big map takes
+//! zeroed memory that the system hands out untouched, page by page as the search reaches it,
+//! instead of writing +∞ into every cell first (12 MB on a 1024² map).
 //!
 //! The open list is a radix heap (Ahuja, Mehlhorn, Orlin & Tarjan 1990): with a consistent
-//! heuristic the popped keys never decrease, so a key only needs to be filed in the bucket of the
-//! highest bit where it differs from the last popped key; a bucket is redistributed when it
-//! becomes the lowest one. Pushes and pops are O(1) amortised with no per-cell heap index. A
-//! cost decrease pushes the cell again; the stale copy is skipped when popped (the cell is closed
-//! by then).
+//! heuristic the popped keys never decrease, so a key only needs to be filed by where it first
+//! differs from the last popped key; a bucket is redistributed when it becomes the lowest one.
+//! Pushes and pops are O(1) amortised with no per-cell heap index. A cost decrease pushes the cell
+//! again; the stale copy is skipped when popped (the cell is closed by then).
+//!
+//! Keys are compared in 4-bit digits: a key goes to the bucket of (the highest digit where it
+//! differs from the last popped key, its value of that digit), 16 × 16 buckets plus one of keys
+//! equal to the last. Each redistribution takes an entry down at least one digit, so an entry
+//! moves about 1.5 times before it is popped instead of about 4.5 times through the 64 buckets of
+//! single bits used before (counted on the stroke workload of `cargo bench --bench astar_speed`).
+//! Which bucket holds a key depends only on the key and the last popped key, and a bucket keeps
+//! the order its entries came in, so the pop order is the same in both: smallest key first, equal
+//! keys last-in first-out.
 //!
 //! The key is f alone, and equal keys pop last-in first-out: the node pushed most recently, a
 //! child of the last expanded one, goes first, so on a plateau of equal f (large with the octile
@@ -131,15 +142,22 @@ impl BackState {
 /// the prepared view of the last map given to [`super::find_path_with`], re-checked on every call
 /// so a changed map is never searched stale.
 pub struct SearchCtx {
-    /// Per cell: +∞ (not reached), g (open) or −g (closed); see the module docs.
-    cost: Vec<f64>,
+    /// Per cell: the bits of +∞ (not reached), g (open) or −g (closed), xor [`UNREACHED`]; see
+    /// the module docs.
+    cost: Vec<u64>,
     /// Per cell: the cell it was reached from, valid once reached.
     parent: Vec<u32>,
     /// Cells reached in the current query, set back to +∞ when the next one begins.
     touched: Vec<u32>,
-    buckets: [Vec<Entry>; 64],
-    /// Bit b set when bucket b may be non-empty, so finding the lowest bucket is one instruction.
-    filled: u64,
+    /// Bucket 0: keys equal to `last`; bucket 1 + 16 l + d: keys whose highest digit differing
+    /// from `last` is digit l, of value d.
+    buckets: Box<[Vec<Entry>]>,
+    /// Bit l set when some bucket of digit l is non-empty, so the lowest bucket is two
+    /// trailing-zero counts away.
+    levels: u16,
+    /// Per digit l, bit d set when bucket 1 + 16 l + d is non-empty.
+    digits: [u16; LEVELS],
+    /// The last popped key.
     last: u64,
     pub(crate) view: Option<GridView>,
     /// Open list of the engines with non-monotone keys (and the forward half of bidirectional A*).
@@ -158,8 +176,9 @@ impl Default for SearchCtx {
             cost: Vec::new(),
             parent: Vec::new(),
             touched: Vec::new(),
-            buckets: std::array::from_fn(|_| Vec::new()),
-            filled: 0,
+            buckets: (0..1 + 16 * LEVELS).map(|_| Vec::new()).collect(),
+            levels: 0,
+            digits: [0; LEVELS],
             last: 0,
             view: None,
             heap: BinaryHeap::new(),
@@ -170,11 +189,21 @@ impl Default for SearchCtx {
     }
 }
 
+/// The bits of +∞: xor-ed into every stored cost word, so that "not reached" is stored as 0.
+const UNREACHED: u64 = 0x7FF0_0000_0000_0000;
+
+/// Number of 4-bit digits of a key.
+const LEVELS: usize = 16;
+
+/// The bucket of `key` ≥ `last` (see [`SearchCtx::buckets`]).
 #[inline(always)]
 fn bucket_of(key: u64, last: u64) -> usize {
-    // Equal keys differ in no bit: leading_zeros(0) = 64 files them in bucket 0. Keys stay
-    // below 2⁶², so the mask changes nothing but lets the compiler drop the bounds test.
-    (64 - (key ^ last).leading_zeros() as usize) & 63
+    let x = key ^ last;
+    if x == 0 {
+        return 0;
+    }
+    let level = (63 - x.leading_zeros() as usize) >> 2;
+    1 + 16 * level + ((key >> (4 * level)) & 15) as usize
 }
 
 impl SearchCtx {
@@ -205,15 +234,17 @@ impl SearchCtx {
     /// Starts a query on a map of `n` cells.
     pub(crate) fn begin(&mut self, n: usize) {
         for &i in &self.touched {
-            self.cost[i as usize] = f64::INFINITY;
+            self.cost[i as usize] = 0;
         }
         self.touched.clear();
         if self.cost.len() < n {
-            self.cost.resize(n, f64::INFINITY);
-            self.parent.resize(n, 0);
+            // Every word is 0 again: fresh zeroed memory holds the same, and is not written now.
+            self.cost = vec![0; n];
+            self.parent = vec![0; n];
         }
         self.buckets.iter_mut().for_each(Vec::clear);
-        self.filled = 0;
+        self.levels = 0;
+        self.digits = [0; LEVELS];
         self.last = 0;
         self.heap.clear();
         self.heap_back.clear();
@@ -231,10 +262,10 @@ impl SearchCtx {
     /// their own open list).
     #[inline(always)]
     pub(crate) fn set(&mut self, i: usize, g: f64, parent: u32) {
-        if self.cost[i] == f64::INFINITY {
+        if self.cost[i] == 0 {
             self.touched.push(i as u32);
         }
-        self.cost[i] = g;
+        self.cost[i] = g.to_bits() ^ UNREACHED;
         self.parent[i] = parent;
     }
 
@@ -248,13 +279,13 @@ impl SearchCtx {
     /// True when the cell has been reached in this query (open or closed).
     #[cfg(test)]
     pub(crate) fn seen(&self, i: usize) -> bool {
-        self.cost[i] != f64::INFINITY
+        self.cost[i] != 0
     }
 
     /// The cost so far of a cell reached in this query (open or closed).
     #[inline(always)]
     pub(crate) fn g(&self, i: usize) -> f64 {
-        self.cost[i].abs()
+        self.word(i).abs()
     }
 
     /// The parent of a cell reached in this query (the start is its own parent).
@@ -267,42 +298,56 @@ impl SearchCtx {
     /// (closed cells hold −g, unreached ones +∞).
     #[inline(always)]
     pub(crate) fn word(&self, i: usize) -> f64 {
-        self.cost[i]
+        f64::from_bits(self.cost[i] ^ UNREACHED)
     }
 
     /// The cost so far of a cell if it is still open and improvable: `None` when closed,
     /// infinity when not reached yet.
     #[inline(always)]
     pub(crate) fn open_g(&self, i: usize) -> Option<f64> {
-        let c = self.cost[i];
+        let c = self.word(i);
         if c.is_sign_negative() { None } else { Some(c) }
     }
 
     /// True when the cell has been expanded in this query.
     #[inline(always)]
     pub(crate) fn closed(&self, i: usize) -> bool {
-        self.cost[i].is_sign_negative()
+        // UNREACHED leaves the sign bit alone.
+        self.cost[i] >> 63 != 0
     }
 
     #[inline(always)]
     pub(crate) fn close(&mut self, i: usize) {
-        self.cost[i] = -self.cost[i];
+        // g → −g: the sign bit, untouched by the xor.
+        self.cost[i] ^= 1 << 63;
     }
 
     /// Sets a cell's cost and parent and puts it on the open list (again, if its cost dropped).
     #[inline(always)]
     pub(crate) fn relax(&mut self, i: usize, g: f64, parent: u32, mut e: Entry) {
-        if self.cost[i] == f64::INFINITY {
+        if self.cost[i] == 0 {
             self.touched.push(i as u32);
         }
-        self.cost[i] = g;
+        self.cost[i] = g.to_bits() ^ UNREACHED;
         self.parent[i] = parent;
         // Rounding can put a child a hair below its parent's key; filing it at the last popped key
         // keeps the queue monotone and changes nothing but tie order.
         e.key = e.key.max(self.last);
+        self.file(e);
+    }
+
+    /// Puts an entry of key ≥ `last` in its bucket.
+    #[inline(always)]
+    fn file(&mut self, e: Entry) {
         let b = bucket_of(e.key, self.last);
-        self.buckets[b].push(e);
-        self.filled |= 1 << b;
+        if b != 0 {
+            let l = (b - 1) >> 4;
+            self.levels |= 1 << l;
+            self.digits[l & (LEVELS - 1)] |= 1 << ((b - 1) & 15);
+        }
+        if let Some(bucket) = self.buckets.get_mut(b) {
+            bucket.push(e);
+        }
     }
 
     /// Takes the open entry with the smallest key (stale copies included; callers skip closed
@@ -312,24 +357,23 @@ impl SearchCtx {
         if let Some(e) = self.buckets[0].pop() {
             return Some(e);
         }
-        self.filled &= !1;
-        if self.filled == 0 {
+        if self.levels == 0 {
             return None;
         }
-        let i = self.filled.trailing_zeros() as usize;
-        let mut moved = std::mem::take(&mut self.buckets[i]);
-        self.filled &= !(1 << i);
-        let last = moved.iter().fold(u64::MAX, |m, e| m.min(e.key));
-        self.last = last;
-        // Every entry shares more leading bits with the new minimum than with the old one, so it
-        // lands in a lower bucket; the minimum itself in bucket 0.
-        let mut filled = 0u64;
-        for e in &moved {
-            let b = bucket_of(e.key, last);
-            self.buckets[b].push(*e);
-            filled |= 1 << b;
+        let l = self.levels.trailing_zeros() as usize & (LEVELS - 1);
+        let d = self.digits[l].trailing_zeros() as usize & 15;
+        self.digits[l] &= !(1 << d);
+        if self.digits[l] == 0 {
+            self.levels &= !(1 << l);
         }
-        self.filled |= filled;
+        let i = 1 + 16 * l + d;
+        let mut moved = std::mem::take(&mut self.buckets[i]);
+        self.last = moved.iter().fold(u64::MAX, |m, e| m.min(e.key));
+        // Every entry agrees with the new minimum down to digit l, so it lands in a bucket of a
+        // lower digit; the minimum itself in bucket 0.
+        for e in &moved {
+            self.file(*e);
+        }
         // Hand the emptied allocation back so the bucket keeps its capacity.
         moved.clear();
         self.buckets[i] = moved;
@@ -368,5 +412,53 @@ mod tests {
         assert!(ctx.seen(0));
         ctx.begin(16);
         assert!(!ctx.seen(0) && !ctx.closed(0));
+    }
+
+    #[test]
+    fn queue_pops_like_a_sorted_list_smallest_key_then_last_in() {
+        // Reference: every open entry in a list; pop the smallest key, among equal keys the one
+        // pushed last. Pushes follow a search's pattern: keys at or above the last popped one,
+        // many equal (plateaus), some far above (up to 2⁴⁰, several digits away), some below the
+        // last (filed at it, as rounding can give).
+        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move |n: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % n
+        };
+        for round in 0..40 {
+            let mut ctx = SearchCtx::new();
+            ctx.begin(1 << 12);
+            let mut model: Vec<(u64, usize, u32)> = Vec::new();
+            let (mut last, mut seq) = (0u64, 0usize);
+            for step in 0..3000 {
+                let pushes = if model.is_empty() { 1 + next(4) } else { next(4) };
+                for _ in 0..pushes {
+                    let key = match next(6) {
+                        0 => last,
+                        1 => last.saturating_sub(next(3)),
+                        2 => last + next(1 << 40),
+                        _ => last + next(1 << (4 * (round % 8) + 2)),
+                    };
+                    let index = next(1 << 12) as u32;
+                    let e = Entry { key, index };
+                    ctx.relax(index as usize, 0.0, 0, e);
+                    model.push((key.max(last), seq, index));
+                    seq += 1;
+                }
+                let want = model
+                    .iter()
+                    .enumerate()
+                    .min_by(|a, b| a.1.0.cmp(&b.1.0).then(b.1.1.cmp(&a.1.1)))
+                    .map(|(i, _)| i)
+                    .map(|i| model.swap_remove(i));
+                let got = ctx.pop();
+                assert_eq!(got.map(|e| (e.key, e.index)), want.map(|w| (w.0, w.2)), "round {round}, step {step}");
+                if let Some(w) = want {
+                    last = w.0;
+                }
+            }
+        }
     }
 }
