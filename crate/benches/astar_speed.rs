@@ -18,7 +18,38 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+/// An open n×n map planned corner to corner, as `amrplan bench plan` does: the first query on a
+/// fresh context (which prepares the view and takes the context's memory) and a second one.
+fn open_corner_to_corner(n: u32) {
+    let grid = OccupancyGrid::new(n, n).unwrap_or_else(|e| panic!("{e}"));
+    let planner = Planner::new(grid, GridFrame::new(DEFAULT_RESOLUTION_M, n), PlannerConfig::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let (s, g) = (Cell::new(0, 0), Cell::new(n as i32 - 1, n as i32 - 1));
+    let mut ctx = SearchCtx::new();
+    let mut ms = [0.0; 2];
+    for m in &mut ms {
+        let t0 = Instant::now();
+        let found = find_path_with(&mut ctx, planner.cost_map(), s, g, &SearchConfig::default());
+        *m = t0.elapsed().as_secs_f64() * 1e3;
+        std::hint::black_box(found.ok());
+    }
+    println!("open {n}² corner to corner: {:.2} ms on a fresh context, {:.2} ms again", ms[0], ms[1]);
+    let t0 = Instant::now();
+    let prepared = amrplan::search::SearchMap::new(planner.cost_map());
+    let t1 = Instant::now();
+    let mut fresh = SearchCtx::new();
+    let found = amrplan::search::find_path_in(&mut fresh, &prepared, s, g, &SearchConfig::default());
+    let t2 = Instant::now();
+    std::hint::black_box(found.ok());
+    println!(
+        "  SearchMap::new {:.2} ms, query on it with a fresh context {:.2} ms",
+        (t1 - t0).as_secs_f64() * 1e3,
+        (t2 - t1).as_secs_f64() * 1e3
+    );
+}
+
 fn main() {
+    open_corner_to_corner(1024);
     for n in [256u32, 1024] {
         let grid = OccupancyGrid::new(n, n).unwrap_or_else(|e| panic!("{e}"));
         let frame = GridFrame::new(DEFAULT_RESOLUTION_M, n);
