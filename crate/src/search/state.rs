@@ -20,8 +20,10 @@
 //! Keys are compared in 4-bit digits: a key goes to the bucket of (the highest digit where it
 //! differs from the last popped key, its value of that digit), 16 × 16 buckets plus one of keys
 //! equal to the last. Each redistribution takes an entry down at least one digit, so an entry
-//! moves about 1.5 times before it is popped instead of about 4.5 times through the 64 buckets of
-//! single bits used before (counted on the stroke workload of `cargo bench --bench astar_speed`).
+//! moves at most once per digit between its key and the last popped one; through the 64 buckets of
+//! single bits used before it moved about 4.5 times on average (counted on the stroke workload of
+//! `cargo bench --bench astar_speed`). On the loaded 2-core machine of 2026-12-20 the change was
+//! within the noise on the MovingAI queries (`amrplan bench search`, old and new binaries alternated).
 //! Which bucket holds a key depends only on the key and the last popped key, and a bucket keeps
 //! the order its entries came in, so the pop order is the same in both: smallest key first, equal
 //! keys last-in first-out.
