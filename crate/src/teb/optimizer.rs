@@ -7,8 +7,10 @@
 //! [`CONVERGED_RELATIVE_DECREASE`], and skips the remaining outer iterations once LM converged,
 //! the resize changed nothing and a higher obstacle weight could not matter (every pose within
 //! half the feasibility tolerance of `min_obstacle_dist`, or the weighted obstacle cost below
-//! [`CONVERGED_WEIGHT_SHARE`] of the objective). [`LoopVariant::Reference`] keeps the previous
-//! behaviour for the bench's baseline.
+//! [`CONVERGED_WEIGHT_SHARE`] of the objective). Its LM also starts less optimistic
+//! ([`INITIAL_DAMPING_FACTOR`]) and sees the bounds that are about to switch on
+//! ([`GUARD_SHARE`]), which saves most of the rejected steps. [`LoopVariant::Reference`] keeps
+//! the previous behaviour for the bench's baseline.
 
 use super::band::Band;
 use super::config::{TebConfig, TebError};
@@ -133,6 +135,23 @@ pub const CONVERGED_RELATIVE_DECREASE: f64 = 1e-2;
 /// `weight_adapt_factor` would add less than this fraction to the objective (and LM converged
 /// and the band keeps its size).
 pub const CONVERGED_WEIGHT_SHARE: f64 = 5e-2;
+
+/// τ of the starting damping `τ · max diag(JᵀJ)` of each outer iteration's first LM step (later
+/// outer iterations start from the damping the previous one ended with). g2o's default, which
+/// teb_local_planner keeps and the reference loop uses, is 10⁻⁵; Madsen, Nielsen & Tingleff
+/// (2004, §3.2) advise 10⁻³ when the start is not known to be close to the solution, as a band
+/// from the global path at `dt_ref` is not: measured on the bench's `dense100` band, 10⁻⁵ had
+/// three steps rejected before the first was accepted, at 64 times that damping.
+pub const INITIAL_DAMPING_FACTOR: f64 = 1e-3;
+
+/// Guard rows of the bound terms ([`TebProblem::guard_share`]): a velocity, wheel-speed or
+/// acceleration bound within this share of its limit of where its penalty starts enters the
+/// normal matrix with a zero residual. The penalties are one-sided hinges: a bound that is
+/// inactive at the current band has a zero row in J, so the Gauss–Newton model cannot see that a
+/// step would switch it on, and most of the reference loop's rejected steps were exactly that
+/// (acceleration terms far beyond their limit at the trial point). The guard row leaves the cost
+/// and its gradient unchanged and only damps steps along that bounded quantity.
+pub const GUARD_SHARE: f64 = 0.1;
 
 /// A band whose every free pose keeps `min_obstacle_dist` to within this needs no higher
 /// obstacle weight (half the feasibility report's [`super::trajectory::CLEARANCE_TOLERANCE_M`]).
@@ -274,6 +293,7 @@ fn final_costs(cfg: &TebConfig, input: &TebInput<'_>, band: &Band, w_ob: f64, ws
         via_points: &ws.via_assoc,
         moving: input.moving,
         weight_dynamic_obstacle: w_dyn,
+        guard_share: 0.0,
     };
     problem::pack(band, &mut ws.x);
     p.term_costs(&ws.x)
@@ -383,6 +403,11 @@ pub fn optimize_band(
     let mut lm_cfg = LmConfig {
         max_iterations: cfg.no_inner_iterations,
         relative_decrease_tolerance: if reference { 0.0 } else { CONVERGED_RELATIVE_DECREASE },
+        initial_damping_factor: if reference {
+            LmConfig::default().initial_damping_factor
+        } else {
+            INITIAL_DAMPING_FACTOR
+        },
         ..LmConfig::default()
     };
     let mut stats = TebStats { final_weight_obstacle: cfg.weight_obstacle, ..TebStats::default() };
@@ -412,6 +437,7 @@ pub fn optimize_band(
             via_points: &ws.via_assoc,
             moving: input.moving,
             weight_dynamic_obstacle: dynamic_weight(cfg, weight_obstacle),
+            guard_share: if reference { 0.0 } else { GUARD_SHARE },
         };
         problem::pack(band, &mut ws.x);
         if let Some(h) = history.as_deref_mut() {

@@ -151,6 +151,11 @@ pub struct TebProblem<'a> {
     pub moving: &'a [MovingDisc],
     /// Weight of the moving-obstacle distance in this outer iteration.
     pub weight_dynamic_obstacle: f64,
+    /// Guard rows of the velocity, wheel-speed and acceleration bounds: a bound term whose
+    /// quantity lies within this share of its limit of where the penalty starts enters `JᵀJ`
+    /// with a zero residual ([`terms::BoundPenalty::interval_guarded`]). 0 gives the plain
+    /// Gauss–Newton normal matrix (teb_local_planner's).
+    pub guard_share: f64,
 }
 
 /// Index of pose `i`'s x in the variable vector (None for the fixed start and goal).
@@ -297,6 +302,7 @@ impl LeastSquaresProblem for TebProblem<'_> {
         let w_wheel = sq(cfg.weight_wheel_speed);
         let (w_dyn, w_dyn_inf) = (sq(self.weight_dynamic_obstacle), sq(cfg.weight_dynamic_obstacle_inflation));
         let moving = if cfg.include_dynamic_obstacles { self.moving } else { &[] };
+        let guard = self.guard_share;
         // time at which pose i is reached: Σ_{k<i} ΔT_k, accumulated along the loop below
         let mut t_pose = 0.0;
 
@@ -377,11 +383,11 @@ impl LeastSquaresProblem for TebProblem<'_> {
             let dt = x[dt_var(k)];
             let (i1, i2) = (pose_idx(pose_var(n, k)), pose_idx(pose_var(n, k + 1)));
             let seg = [i1[0], i1[1], i1[2], Some(dt_var(k)), i2[0], i2[1], i2[2]];
-            let [ev, ew] = terms::velocity_of(&rates, &lim, &pen);
+            let [ev, ew] = terms::velocity_of(&rates, &lim, &pen, guard);
             emit(sink, Term::VelocityX, w_v, &ev, &seg);
             emit(sink, Term::VelocityTheta, w_w, &ew, &seg);
             if w_wheel > 0.0 {
-                let [el, er] = terms::wheel_speeds_of(&rates, cfg.track_width, cfg.max_wheel_speed, &pen);
+                let [el, er] = terms::wheel_speeds_of(&rates, cfg.track_width, cfg.max_wheel_speed, &pen, guard);
                 emit(sink, Term::WheelSpeed, w_wheel, &el, &seg);
                 emit(sink, Term::WheelSpeed, w_wheel, &er, &seg);
             }
@@ -393,13 +399,13 @@ impl LeastSquaresProblem for TebProblem<'_> {
 
             if k == 0 {
                 let st = [self.start_twist.v_mps, self.start_twist.omega_radps];
-                let [a, aw] = terms::acceleration_start_of(st, &rates, dt, &lim, &pen);
+                let [a, aw] = terms::acceleration_start_of(st, &rates, dt, &lim, &pen, guard);
                 emit(sink, Term::AccelerationX, w_a, &a, &seg);
                 emit(sink, Term::AccelerationTheta, w_aw, &aw, &seg);
             }
             if k + 2 == n {
                 if let Some(g) = self.goal_twist {
-                    let [a, aw] = terms::acceleration_goal_of(&rates, dt, [g.v_mps, g.omega_radps], &lim, &pen);
+                    let [a, aw] = terms::acceleration_goal_of(&rates, dt, [g.v_mps, g.omega_radps], &lim, &pen, guard);
                     emit(sink, Term::AccelerationX, w_a, &a, &seg);
                     emit(sink, Term::AccelerationTheta, w_aw, &aw, &seg);
                 }
@@ -420,7 +426,7 @@ impl LeastSquaresProblem for TebProblem<'_> {
                     i3[1],
                     i3[2],
                 ];
-                let [a, aw] = terms::acceleration_of(&rates, dt, &next, dt2, &lim, &pen);
+                let [a, aw] = terms::acceleration_of(&rates, dt, &next, dt2, &lim, &pen, guard);
                 emit(sink, Term::AccelerationX, w_a, &a, &idx);
                 emit(sink, Term::AccelerationTheta, w_aw, &aw, &idx);
                 rates = next;
@@ -441,5 +447,105 @@ impl LeastSquaresProblem for TebProblem<'_> {
                 x[v + 2] = terms::wrap(x[v + 2]);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::NormalEquations;
+    use crate::teb::bench;
+
+    /// The `dense100` scene's initial band with every free pose and step shaken by a fixed
+    /// pattern, so that bounds are active, inactive and near activation along it.
+    fn shaken_problem_input() -> (bench::Scenario, Band) {
+        let s = bench::scenarios().pop().unwrap_or_else(|| bench::dense_with_poses(100));
+        let mut band = Band::from_path(s.start, s.goal, &s.path, &s.config);
+        let n = band.len();
+        for k in 1..n - 1 {
+            let w = (k as f64 * 1.7).sin();
+            band.poses[k] = Pose::new(
+                band.poses[k].pos.x + 0.03 * w,
+                band.poses[k].pos.y - 0.02 * (k as f64 * 0.9).cos(),
+                band.poses[k].theta_rad + 0.2 * w,
+            );
+            band.dts_s[k] *= 1.0 + 0.4 * (k as f64 * 2.3).sin();
+        }
+        (s, band)
+    }
+
+    fn problem<'a>(s: &'a bench::Scenario, n: usize, guard_share: f64) -> TebProblem<'a> {
+        TebProblem {
+            cfg: &s.config,
+            field: &s.field,
+            start: s.start,
+            goal: s.goal,
+            start_twist: Twist::default(),
+            goal_twist: Some(Twist::default()),
+            n,
+            weight_obstacle: s.config.weight_obstacle,
+            path: &[],
+            path_window: &[],
+            via_points: &[],
+            moving: &[],
+            weight_dynamic_obstacle: 0.0,
+            guard_share,
+        }
+    }
+
+    fn normal_equations(p: &TebProblem<'_>, x: &[f64]) -> NormalEquations {
+        let mut ne = NormalEquations::default();
+        ne.reset(p.num_params(), p.half_bandwidth());
+        p.evaluate(x, &mut ne);
+        ne
+    }
+
+    #[test]
+    fn guard_rows_change_only_the_normal_matrix() {
+        let (s, band) = shaken_problem_input();
+        let mut x = Vec::new();
+        pack(&band, &mut x);
+        let plain = normal_equations(&problem(&s, band.len(), 0.0), &x);
+        let guarded = normal_equations(&problem(&s, band.len(), 0.1), &x);
+        assert_eq!(plain.cost, guarded.cost);
+        assert_eq!(plain.g, guarded.g);
+        assert_eq!(plain.out_of_band + guarded.out_of_band, 0);
+        // the guard rows add v·vᵀ terms: every diagonal entry grows or stays, and some grow
+        let m = x.len();
+        let grown = (0..m).filter(|&i| guarded.jtj.get(i, i) > plain.jtj.get(i, i)).count();
+        assert!((0..m).all(|i| guarded.jtj.get(i, i) >= plain.jtj.get(i, i)));
+        assert!(grown > 0, "no bound near activation on the shaken band");
+    }
+
+    #[test]
+    fn gradient_with_guard_rows_matches_finite_differences_of_the_cost() {
+        // Σ r² has gradient 2·Jᵀr: an independent check of every term's Jacobian as the solver
+        // assembles it (guard rows included, which must add nothing to it)
+        let (s, band) = shaken_problem_input();
+        let p = problem(&s, band.len(), 0.1);
+        let mut x = Vec::new();
+        pack(&band, &mut x);
+        let ne = normal_equations(&p, &x);
+        let cost = |x: &[f64]| normal_equations(&p, x).cost;
+        let mut checked = 0;
+        for k in 0..x.len() {
+            let h = 1e-6 * x[k].abs().max(1.0);
+            let (mut a, mut b) = (x.clone(), x.clone());
+            a[k] += h;
+            b[k] -= h;
+            let (fwd, bwd) = ((cost(&a) - ne.cost) / h, (ne.cost - cost(&b)) / h);
+            let central = 0.5 * (fwd + bwd);
+            // skip coordinates where a penalty switches on within the step (a kink)
+            if (fwd - bwd).abs() > 1e-3 * (1.0 + central.abs()) {
+                continue;
+            }
+            checked += 1;
+            let analytic = 2.0 * ne.g[k];
+            assert!(
+                (analytic - central).abs() <= 1e-4 * (1.0 + central.abs()),
+                "variable {k}: 2Jᵀr = {analytic}, finite difference {central}"
+            );
+        }
+        assert!(checked > x.len() / 2, "only {checked} of {} variables were smooth", x.len());
     }
 }
