@@ -8,8 +8,7 @@
 //! the resize changed nothing and a higher obstacle weight could not matter (every pose within
 //! half the feasibility tolerance of `min_obstacle_dist`, or the weighted obstacle cost below
 //! [`CONVERGED_WEIGHT_SHARE`] of the objective). Its LM also starts less optimistic
-//! ([`INITIAL_DAMPING_FACTOR`]) and sees the bounds that are about to switch on
-//! ([`GUARD_SHARE`]), which saves most of the rejected steps. [`LoopVariant::Reference`] keeps
+//! ([`INITIAL_DAMPING_FACTOR`]), which saves the rejected first steps of a fresh band. [`LoopVariant::Reference`] keeps
 //! the previous behaviour for the bench's baseline.
 
 use super::band::Band;
@@ -143,15 +142,6 @@ pub const CONVERGED_WEIGHT_SHARE: f64 = 5e-2;
 /// from the global path at `dt_ref` is not: measured on the bench's `dense100` band, 10⁻⁵ had
 /// three steps rejected before the first was accepted, at 64 times that damping.
 pub const INITIAL_DAMPING_FACTOR: f64 = 1e-3;
-
-/// Guard rows of the bound terms ([`TebProblem::guard_share`]): a velocity, wheel-speed or
-/// acceleration bound within this share of its limit of where its penalty starts enters the
-/// normal matrix with a zero residual. The penalties are one-sided hinges: a bound that is
-/// inactive at the current band has a zero row in J, so the Gauss–Newton model cannot see that a
-/// step would switch it on, and most of the reference loop's rejected steps were exactly that
-/// (acceleration terms far beyond their limit at the trial point). The guard row leaves the cost
-/// and its gradient unchanged and only damps steps along that bounded quantity.
-pub const GUARD_SHARE: f64 = 0.1;
 
 /// A band whose every free pose keeps `min_obstacle_dist` to within this needs no higher
 /// obstacle weight (half the feasibility report's [`super::trajectory::CLEARANCE_TOLERANCE_M`]).
@@ -293,7 +283,6 @@ fn final_costs(cfg: &TebConfig, input: &TebInput<'_>, band: &Band, w_ob: f64, ws
         via_points: &ws.via_assoc,
         moving: input.moving,
         weight_dynamic_obstacle: w_dyn,
-        guard_share: 0.0,
     };
     problem::pack(band, &mut ws.x);
     p.term_costs(&ws.x)
@@ -437,7 +426,6 @@ pub fn optimize_band(
             via_points: &ws.via_assoc,
             moving: input.moving,
             weight_dynamic_obstacle: dynamic_weight(cfg, weight_obstacle),
-            guard_share: if reference { 0.0 } else { GUARD_SHARE },
         };
         problem::pack(band, &mut ws.x);
         if let Some(h) = history.as_deref_mut() {

@@ -151,11 +151,6 @@ pub struct TebProblem<'a> {
     pub moving: &'a [MovingDisc],
     /// Weight of the moving-obstacle distance in this outer iteration.
     pub weight_dynamic_obstacle: f64,
-    /// Guard rows of the velocity, wheel-speed and acceleration bounds: a bound term whose
-    /// quantity lies within this share of its limit of where the penalty starts enters `JᵀJ`
-    /// with a zero residual ([`terms::BoundPenalty::interval_guarded`]). 0 gives the plain
-    /// Gauss–Newton normal matrix (teb_local_planner's).
-    pub guard_share: f64,
 }
 
 /// Index of pose `i`'s x in the variable vector (None for the fixed start and goal).
@@ -302,7 +297,6 @@ impl LeastSquaresProblem for TebProblem<'_> {
         let w_wheel = sq(cfg.weight_wheel_speed);
         let (w_dyn, w_dyn_inf) = (sq(self.weight_dynamic_obstacle), sq(cfg.weight_dynamic_obstacle_inflation));
         let moving = if cfg.include_dynamic_obstacles { self.moving } else { &[] };
-        let guard = self.guard_share;
         // time at which pose i is reached: Σ_{k<i} ΔT_k, accumulated along the loop below
         let mut t_pose = 0.0;
 
@@ -383,11 +377,11 @@ impl LeastSquaresProblem for TebProblem<'_> {
             let dt = x[dt_var(k)];
             let (i1, i2) = (pose_idx(pose_var(n, k)), pose_idx(pose_var(n, k + 1)));
             let seg = [i1[0], i1[1], i1[2], Some(dt_var(k)), i2[0], i2[1], i2[2]];
-            let [ev, ew] = terms::velocity_of(&rates, &lim, &pen, guard);
+            let [ev, ew] = terms::velocity_of(&rates, &lim, &pen);
             emit(sink, Term::VelocityX, w_v, &ev, &seg);
             emit(sink, Term::VelocityTheta, w_w, &ew, &seg);
             if w_wheel > 0.0 {
-                let [el, er] = terms::wheel_speeds_of(&rates, cfg.track_width, cfg.max_wheel_speed, &pen, guard);
+                let [el, er] = terms::wheel_speeds_of(&rates, cfg.track_width, cfg.max_wheel_speed, &pen);
                 emit(sink, Term::WheelSpeed, w_wheel, &el, &seg);
                 emit(sink, Term::WheelSpeed, w_wheel, &er, &seg);
             }
@@ -399,13 +393,13 @@ impl LeastSquaresProblem for TebProblem<'_> {
 
             if k == 0 {
                 let st = [self.start_twist.v_mps, self.start_twist.omega_radps];
-                let [a, aw] = terms::acceleration_start_of(st, &rates, dt, &lim, &pen, guard);
+                let [a, aw] = terms::acceleration_start_of(st, &rates, dt, &lim, &pen);
                 emit(sink, Term::AccelerationX, w_a, &a, &seg);
                 emit(sink, Term::AccelerationTheta, w_aw, &aw, &seg);
             }
             if k + 2 == n {
                 if let Some(g) = self.goal_twist {
-                    let [a, aw] = terms::acceleration_goal_of(&rates, dt, [g.v_mps, g.omega_radps], &lim, &pen, guard);
+                    let [a, aw] = terms::acceleration_goal_of(&rates, dt, [g.v_mps, g.omega_radps], &lim, &pen);
                     emit(sink, Term::AccelerationX, w_a, &a, &seg);
                     emit(sink, Term::AccelerationTheta, w_aw, &aw, &seg);
                 }
@@ -426,7 +420,7 @@ impl LeastSquaresProblem for TebProblem<'_> {
                     i3[1],
                     i3[2],
                 ];
-                let [a, aw] = terms::acceleration_of(&rates, dt, &next, dt2, &lim, &pen, guard);
+                let [a, aw] = terms::acceleration_of(&rates, dt, &next, dt2, &lim, &pen);
                 emit(sink, Term::AccelerationX, w_a, &a, &idx);
                 emit(sink, Term::AccelerationTheta, w_aw, &aw, &idx);
                 rates = next;
@@ -474,7 +468,7 @@ mod tests {
         (s, band)
     }
 
-    fn problem<'a>(s: &'a bench::Scenario, n: usize, guard_share: f64) -> TebProblem<'a> {
+    fn problem(s: &bench::Scenario, n: usize) -> TebProblem<'_> {
         TebProblem {
             cfg: &s.config,
             field: &s.field,
@@ -489,7 +483,6 @@ mod tests {
             via_points: &[],
             moving: &[],
             weight_dynamic_obstacle: 0.0,
-            guard_share,
         }
     }
 
@@ -501,28 +494,11 @@ mod tests {
     }
 
     #[test]
-    fn guard_rows_change_only_the_normal_matrix() {
-        let (s, band) = shaken_problem_input();
-        let mut x = Vec::new();
-        pack(&band, &mut x);
-        let plain = normal_equations(&problem(&s, band.len(), 0.0), &x);
-        let guarded = normal_equations(&problem(&s, band.len(), 0.1), &x);
-        assert_eq!(plain.cost, guarded.cost);
-        assert_eq!(plain.g, guarded.g);
-        assert_eq!(plain.out_of_band + guarded.out_of_band, 0);
-        // the guard rows add v·vᵀ terms: every diagonal entry grows or stays, and some grow
-        let m = x.len();
-        let grown = (0..m).filter(|&i| guarded.jtj.get(i, i) > plain.jtj.get(i, i)).count();
-        assert!((0..m).all(|i| guarded.jtj.get(i, i) >= plain.jtj.get(i, i)));
-        assert!(grown > 0, "no bound near activation on the shaken band");
-    }
-
-    #[test]
-    fn gradient_with_guard_rows_matches_finite_differences_of_the_cost() {
+    fn assembled_gradient_matches_finite_differences_of_the_cost() {
         // Σ r² has gradient 2·Jᵀr: an independent check of every term's Jacobian as the solver
-        // assembles it (guard rows included, which must add nothing to it)
+        // assembles it (index mapping, weights, the shared per-segment rates)
         let (s, band) = shaken_problem_input();
-        let p = problem(&s, band.len(), 0.1);
+        let p = problem(&s, band.len());
         let mut x = Vec::new();
         pack(&band, &mut x);
         let ne = normal_equations(&p, &x);

@@ -108,26 +108,6 @@ impl BoundPenalty {
         let (e, d) = self.above(x, hi);
         if e > 0.0 { (e, d) } else { self.below(x, lo) }
     }
-
-    /// [`BoundPenalty::interval`], except that within `guard` of where the penalty starts (still
-    /// inside the bound, residual zero) it returns the slope the penalty would start with,
-    /// `±1/S`, instead of 0: a *guard row*. Its residual is zero, so it adds nothing to the cost
-    /// or to the gradient `Jᵀr`; in the normal matrix `JᵀJ` it acts as extra damping along the
-    /// bounded quantity, so Gauss–Newton steps do not overshoot a bound they cannot see yet
-    /// (see [`crate::teb::problem`]). `guard = 0` gives [`BoundPenalty::interval`] exactly.
-    #[inline]
-    pub fn interval_guarded(&self, x: f64, lo: f64, hi: f64, guard: f64) -> (f64, f64) {
-        let (e, d) = self.interval(x, lo, hi);
-        if e > 0.0 || guard <= 0.0 {
-            (e, d)
-        } else if x > hi - self.epsilon - guard {
-            (0.0, 1.0 / self.scale)
-        } else if x < lo + self.epsilon + guard {
-            (0.0, -1.0 / self.scale)
-        } else {
-            (0.0, 0.0)
-        }
-    }
 }
 
 /// The velocity and acceleration limits the bound terms enforce (teb_local_planner's names).
@@ -227,16 +207,13 @@ fn segment_omega_inv(p1: PoseVec, inv_dt: f64, p2: PoseVec) -> Residual<7> {
 /// Velocity bounds on one segment (teb's EdgeVelocity): `[e_v, e_ω]` with
 /// `v ∈ [−max_vel_x_backwards, max_vel_x]`, `|ω| ≤ max_vel_theta`.
 pub fn velocity(p1: PoseVec, dt: f64, p2: PoseVec, lim: &Limits, pen: &BoundPenalty) -> [Residual<7>; 2] {
-    velocity_of(&segment_rates(p1, dt, p2), lim, pen, 0.0)
+    velocity_of(&segment_rates(p1, dt, p2), lim, pen)
 }
 
-/// [`velocity`] from precomputed segment rates, with guard rows within `guard` times each
-/// bound of where its penalty starts ([`BoundPenalty::interval_guarded`]; 0: none).
-pub fn velocity_of(s: &SegmentRates, lim: &Limits, pen: &BoundPenalty, guard: f64) -> [Residual<7>; 2] {
-    let (ev, dv) =
-        pen.interval_guarded(s.v.value, -lim.max_vel_x_backwards, lim.max_vel_x, guard * lim.max_vel_x);
-    let (ew, dw) =
-        pen.interval_guarded(s.w.value, -lim.max_vel_theta, lim.max_vel_theta, guard * lim.max_vel_theta);
+/// [`velocity`] from precomputed segment rates.
+pub fn velocity_of(s: &SegmentRates, lim: &Limits, pen: &BoundPenalty) -> [Residual<7>; 2] {
+    let (ev, dv) = pen.interval(s.v.value, -lim.max_vel_x_backwards, lim.max_vel_x);
+    let (ew, dw) = pen.interval(s.w.value, -lim.max_vel_theta, lim.max_vel_theta);
     [Residual::scaled(ev, dv, &s.v.grad), Residual::scaled(ew, dw, &s.w.grad)]
 }
 
@@ -254,21 +231,20 @@ pub fn wheel_speeds(
     max_wheel_mps: f64,
     pen: &BoundPenalty,
 ) -> [Residual<7>; 2] {
-    wheel_speeds_of(&segment_rates(p1, dt, p2), track_width_m, max_wheel_mps, pen, 0.0)
+    wheel_speeds_of(&segment_rates(p1, dt, p2), track_width_m, max_wheel_mps, pen)
 }
 
-/// [`wheel_speeds`] from precomputed segment rates, with guard rows as [`velocity_of`].
+/// [`wheel_speeds`] from precomputed segment rates.
 pub fn wheel_speeds_of(
     s: &SegmentRates,
     track_width_m: f64,
     max_wheel_mps: f64,
     pen: &BoundPenalty,
-    guard: f64,
 ) -> [Residual<7>; 2] {
     let half = 0.5 * track_width_m;
     let wheel = |side: f64| {
         let value = s.v.value + side * half * s.w.value;
-        let (e, d) = pen.interval_guarded(value, -max_wheel_mps, max_wheel_mps, guard * max_wheel_mps);
+        let (e, d) = pen.interval(value, -max_wheel_mps, max_wheel_mps);
         if e == 0.0 && d == 0.0 {
             return Residual::ZERO;
         }
@@ -293,11 +269,10 @@ pub fn acceleration(
     lim: &Limits,
     pen: &BoundPenalty,
 ) -> [Residual<11>; 2] {
-    acceleration_of(&segment_rates(p1, dt1, p2), dt1, &segment_rates(p2, dt2, p3), dt2, lim, pen, 0.0)
+    acceleration_of(&segment_rates(p1, dt1, p2), dt1, &segment_rates(p2, dt2, p3), dt2, lim, pen)
 }
 
-/// [`acceleration`] from the precomputed rates of its two segments, with guard rows as
-/// [`velocity_of`].
+/// [`acceleration`] from the precomputed rates of its two segments.
 pub fn acceleration_of(
     s1: &SegmentRates,
     dt1: f64,
@@ -305,12 +280,11 @@ pub fn acceleration_of(
     dt2: f64,
     lim: &Limits,
     pen: &BoundPenalty,
-    guard: f64,
 ) -> [Residual<11>; 2] {
     let t = dt1 + dt2;
     let pair = |r1: &Residual<7>, r2: &Residual<7>, lim: f64| {
         let a = 2.0 * (r2.value - r1.value) / t;
-        let (e, d) = pen.interval_guarded(a, -lim, lim, guard * lim);
+        let (e, d) = pen.interval(a, -lim, lim);
         if e == 0.0 && d == 0.0 {
             // inside the bound (most segments): the gradient would be scaled by zero
             return Residual::ZERO;
@@ -338,22 +312,20 @@ pub fn acceleration_start(
     lim: &Limits,
     pen: &BoundPenalty,
 ) -> [Residual<7>; 2] {
-    acceleration_start_of([v0, w0], &segment_rates(p1, dt, p2), dt, lim, pen, 0.0)
+    acceleration_start_of([v0, w0], &segment_rates(p1, dt, p2), dt, lim, pen)
 }
 
-/// [`acceleration_start`] from precomputed rates; `start` is `[v₀, ω₀]`; guard rows as
-/// [`velocity_of`].
+/// [`acceleration_start`] from precomputed rates; `start` is `[v₀, ω₀]`.
 pub fn acceleration_start_of(
     start: [f64; 2],
     s: &SegmentRates,
     dt: f64,
     lim: &Limits,
     pen: &BoundPenalty,
-    guard: f64,
 ) -> [Residual<7>; 2] {
     let one = |r: &Residual<7>, r0: f64, lim: f64| {
         let a = (r.value - r0) / dt;
-        let (e, d) = pen.interval_guarded(a, -lim, lim, guard * lim);
+        let (e, d) = pen.interval(a, -lim, lim);
         if e == 0.0 && d == 0.0 {
             return Residual::ZERO;
         }
@@ -375,22 +347,20 @@ pub fn acceleration_goal(
     lim: &Limits,
     pen: &BoundPenalty,
 ) -> [Residual<7>; 2] {
-    acceleration_goal_of(&segment_rates(p1, dt, p2), dt, [vg, wg], lim, pen, 0.0)
+    acceleration_goal_of(&segment_rates(p1, dt, p2), dt, [vg, wg], lim, pen)
 }
 
-/// [`acceleration_goal`] from precomputed rates; `goal` is `[v_g, ω_g]`; guard rows as
-/// [`velocity_of`].
+/// [`acceleration_goal`] from precomputed rates; `goal` is `[v_g, ω_g]`.
 pub fn acceleration_goal_of(
     s: &SegmentRates,
     dt: f64,
     goal: [f64; 2],
     lim: &Limits,
     pen: &BoundPenalty,
-    guard: f64,
 ) -> [Residual<7>; 2] {
     let one = |r: &Residual<7>, rg: f64, lim: f64| {
         let a = (rg - r.value) / dt;
-        let (e, d) = pen.interval_guarded(a, -lim, lim, guard * lim);
+        let (e, d) = pen.interval(a, -lim, lim);
         if e == 0.0 && d == 0.0 {
             return Residual::ZERO;
         }
@@ -590,21 +560,6 @@ mod tests {
         let q = BoundPenalty { epsilon: 0.0, scale: 2.0, exponent: 4.0 };
         let (e, _) = q.interval(-3.0, -1.0, 1.0);
         assert!((e * e - 1.0).abs() < 1e-12); // ((−1 − (−3))/2)^4 = 1
-    }
-
-    #[test]
-    fn guard_rows_only_inside_the_guard_band() {
-        let p = BoundPenalty { epsilon: 0.1, scale: 0.5, exponent: 2.0 };
-        for x in [-1.2, -0.95, -0.85, 0.0, 0.75, 0.85, 0.95, 1.3] {
-            // no guard: exactly the interval penalty
-            assert_eq!(p.interval_guarded(x, -1.0, 1.0, 0.0), p.interval(x, -1.0, 1.0));
-        }
-        // active bounds keep their residual; within 0.2 of where the penalty starts (0.9 / −0.9)
-        // the residual is zero with the starting slope ±1/S; farther inside nothing
-        assert_eq!(p.interval_guarded(1.3, -1.0, 1.0, 0.2), p.interval(1.3, -1.0, 1.0));
-        assert_eq!(p.interval_guarded(0.75, -1.0, 1.0, 0.2), (0.0, 2.0));
-        assert_eq!(p.interval_guarded(-0.85, -1.0, 1.0, 0.2), (0.0, -2.0));
-        assert_eq!(p.interval_guarded(0.6, -1.0, 1.0, 0.2), (0.0, 0.0));
     }
 
     #[test]

@@ -232,7 +232,6 @@ fn solver_baseline(s: &Scenario, runs: usize) -> Result<(), String> {
         via_points: &[],
         moving: &[],
         weight_dynamic_obstacle: s.config.weight_dynamic_obstacle,
-        guard_share: 0.0,
     };
     let mut x = Vec::new();
     problem::pack(&band, &mut x);
