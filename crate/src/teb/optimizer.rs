@@ -7,8 +7,9 @@
 //! [`CONVERGED_RELATIVE_DECREASE`], and skips the remaining outer iterations once LM converged,
 //! the resize changed nothing and a higher obstacle weight could not matter (every pose within
 //! half the feasibility tolerance of `min_obstacle_dist`, or the weighted obstacle cost below
-//! [`CONVERGED_WEIGHT_SHARE`] of the objective). [`LoopVariant::Reference`] keeps the previous
-//! behaviour for the bench's baseline.
+//! [`CONVERGED_WEIGHT_SHARE`] of the objective). Its LM also starts less optimistic
+//! ([`INITIAL_DAMPING_FACTOR`]), which saves the rejected first steps of a fresh band. [`LoopVariant::Reference`] keeps
+//! the previous behaviour for the bench's baseline.
 
 use super::band::Band;
 use super::config::{TebConfig, TebError};
@@ -133,6 +134,14 @@ pub const CONVERGED_RELATIVE_DECREASE: f64 = 1e-2;
 /// `weight_adapt_factor` would add less than this fraction to the objective (and LM converged
 /// and the band keeps its size).
 pub const CONVERGED_WEIGHT_SHARE: f64 = 5e-2;
+
+/// τ of the starting damping `τ · max diag(JᵀJ)` of each outer iteration's first LM step (later
+/// outer iterations start from the damping the previous one ended with). g2o's default, which
+/// teb_local_planner keeps and the reference loop uses, is 10⁻⁵; Madsen, Nielsen & Tingleff
+/// (2004, §3.2) advise 10⁻³ when the start is not known to be close to the solution, as a band
+/// from the global path at `dt_ref` is not: measured on the bench's `dense100` band, 10⁻⁵ had
+/// three steps rejected before the first was accepted, at 64 times that damping.
+pub const INITIAL_DAMPING_FACTOR: f64 = 1e-3;
 
 /// A band whose every free pose keeps `min_obstacle_dist` to within this needs no higher
 /// obstacle weight (half the feasibility report's [`super::trajectory::CLEARANCE_TOLERANCE_M`]).
@@ -383,6 +392,11 @@ pub fn optimize_band(
     let mut lm_cfg = LmConfig {
         max_iterations: cfg.no_inner_iterations,
         relative_decrease_tolerance: if reference { 0.0 } else { CONVERGED_RELATIVE_DECREASE },
+        initial_damping_factor: if reference {
+            LmConfig::default().initial_damping_factor
+        } else {
+            INITIAL_DAMPING_FACTOR
+        },
         ..LmConfig::default()
     };
     let mut stats = TebStats { final_weight_obstacle: cfg.weight_obstacle, ..TebStats::default() };

@@ -443,3 +443,85 @@ impl LeastSquaresProblem for TebProblem<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::NormalEquations;
+    use crate::teb::bench;
+
+    /// The `dense100` scene's initial band with every free pose and step shaken by a fixed
+    /// pattern, so that bounds are active, inactive and near activation along it.
+    fn shaken_problem_input() -> (bench::Scenario, Band) {
+        let s = bench::scenarios().pop().unwrap_or_else(|| bench::dense_with_poses(100));
+        let mut band = Band::from_path(s.start, s.goal, &s.path, &s.config);
+        let n = band.len();
+        for k in 1..n - 1 {
+            let w = (k as f64 * 1.7).sin();
+            band.poses[k] = Pose::new(
+                band.poses[k].pos.x + 0.03 * w,
+                band.poses[k].pos.y - 0.02 * (k as f64 * 0.9).cos(),
+                band.poses[k].theta_rad + 0.2 * w,
+            );
+            band.dts_s[k] *= 1.0 + 0.4 * (k as f64 * 2.3).sin();
+        }
+        (s, band)
+    }
+
+    fn problem(s: &bench::Scenario, n: usize) -> TebProblem<'_> {
+        TebProblem {
+            cfg: &s.config,
+            field: &s.field,
+            start: s.start,
+            goal: s.goal,
+            start_twist: Twist::default(),
+            goal_twist: Some(Twist::default()),
+            n,
+            weight_obstacle: s.config.weight_obstacle,
+            path: &[],
+            path_window: &[],
+            via_points: &[],
+            moving: &[],
+            weight_dynamic_obstacle: 0.0,
+        }
+    }
+
+    fn normal_equations(p: &TebProblem<'_>, x: &[f64]) -> NormalEquations {
+        let mut ne = NormalEquations::default();
+        ne.reset(p.num_params(), p.half_bandwidth());
+        p.evaluate(x, &mut ne);
+        ne
+    }
+
+    #[test]
+    fn assembled_gradient_matches_finite_differences_of_the_cost() {
+        // Σ r² has gradient 2·Jᵀr: an independent check of every term's Jacobian as the solver
+        // assembles it (index mapping, weights, the shared per-segment rates)
+        let (s, band) = shaken_problem_input();
+        let p = problem(&s, band.len());
+        let mut x = Vec::new();
+        pack(&band, &mut x);
+        let ne = normal_equations(&p, &x);
+        let cost = |x: &[f64]| normal_equations(&p, x).cost;
+        let mut checked = 0;
+        for k in 0..x.len() {
+            let h = 1e-6 * x[k].abs().max(1.0);
+            let (mut a, mut b) = (x.clone(), x.clone());
+            a[k] += h;
+            b[k] -= h;
+            let (fwd, bwd) = ((cost(&a) - ne.cost) / h, (ne.cost - cost(&b)) / h);
+            let central = 0.5 * (fwd + bwd);
+            // skip coordinates where a penalty switches on within the step (a kink)
+            if (fwd - bwd).abs() > 1e-3 * (1.0 + central.abs()) {
+                continue;
+            }
+            checked += 1;
+            let analytic = 2.0 * ne.g[k];
+            assert!(
+                (analytic - central).abs() <= 1e-4 * (1.0 + central.abs()),
+                "variable {k}: 2Jᵀr = {analytic}, finite difference {central}"
+            );
+        }
+        assert!(checked > x.len() / 2, "only {checked} of {} variables were smooth", x.len());
+    }
+}
