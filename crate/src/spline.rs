@@ -211,13 +211,7 @@ fn de_boor(p: usize, ctrl: &[Vec2], knots: &[f64], u: f64) -> Vec2 {
 fn de_boor_in_span(p: usize, ctrl: &[Vec2], knots: &[f64], u: f64, count: usize) -> Vec2 {
     let n = ctrl.len();
     let k = (p + count).saturating_sub(1).clamp(p, n - 1);
-    match p {
-        0 => ctrl[k],
-        1 => de_boor_fixed::<1>(ctrl, knots, u, k),
-        2 => de_boor_fixed::<2>(ctrl, knots, u, k),
-        3 => de_boor_fixed::<3>(ctrl, knots, u, k),
-        _ => Vec2::ZERO,
-    }
+    eval_in_span(p, ctrl, knots, u, k)
 }
 
 fn de_boor_fixed<const P: usize>(ctrl: &[Vec2], knots: &[f64], u: f64, k: usize) -> Vec2 {
