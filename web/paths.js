@@ -75,6 +75,36 @@ export function drawTrajectory(p, feasible = true) {
   ctx.restore();
 }
 
+/** Where a TEB band stops at its horizon (the leg goes on): a bar across the last pose and a
+ *  label, so a band that ends mid-way is not read as a failure. */
+export function drawHorizonEnd(p, horizonM) {
+  const n = p.length / 4;
+  if (n < 1) return;
+  const s = view.scale;
+  const x = view.ox + p[4 * (n - 1)] * s, y = view.oy + p[4 * (n - 1) + 1] * s;
+  const th = p[4 * (n - 1) + 2];
+  // Across the heading (world y up, canvas y down).
+  const nx = -Math.sin(th), ny = -Math.cos(th);
+  const L = 10;
+  ctx.save();
+  ctx.strokeStyle = ctx.fillStyle = colour('teb');
+  ctx.lineWidth = 3;
+  ctx.beginPath();
+  ctx.moveTo(x - L * nx, y - L * ny);
+  ctx.lineTo(x + L * nx, y + L * ny);
+  ctx.stroke();
+  ctx.font = '12px system-ui, sans-serif';
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'top';
+  const text = `TEB horizon${typeof horizonM === 'number' ? ` ${horizonM} m` : ''}: the robot re-plans the rest`;
+  ctx.lineWidth = 3;
+  ctx.strokeStyle = colour('free');
+  // Beside the bar, below the band's end (the band comes from above or the side).
+  ctx.strokeText(text, x + 12, y + 8);
+  ctx.fillText(text, x + 12, y + 8);
+  ctx.restore();
+}
+
 /**
  * Adds a polyline of `n` points (`at(i)` gives its screen position) to the current path, leaving
  * out points within 1.5 pixels of the last one kept (the lines are at least 2 px wide) and

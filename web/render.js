@@ -3,7 +3,7 @@
 import { drawCompare } from './compare.js';
 import { canvas, ctx, mapCtx, mapImage, traceImage } from './dom.js';
 import { colour } from './palette.js';
-import { drawBand, drawCellDots, drawCellPath, drawFloatPath, drawTrajectory, tracePolyline } from './paths.js';
+import { drawBand, drawCellDots, drawCellPath, drawFloatPath, drawHorizonEnd, drawTrajectory, tracePolyline } from './paths.js';
 import { tebStage } from './feasibility.js';
 import { api, app, pending, state, timeline, view } from './state.js';
 import { drawRecentScans, traceEvents, updateTraceImage } from './timeline.js';
@@ -59,6 +59,8 @@ export function draw() {
       const feasible = tebStage()?.feasible !== false;
       drawTrajectory(state.paths.teb, feasible);
       api.drawn.teb = feasible ? 'feasible' : 'infeasible';
+      // A band that ends at the horizon says so where it ends, not only in the table.
+      if (tebStage()?.partial) drawHorizonEnd(state.paths.teb, state.settings?.stages?.teb_horizon_m);
     }
   }
   drawCompare(); // plan B of compare mode, dashed over plan A

@@ -344,6 +344,16 @@ test('a 1024×1024 map is editable and the performance readout reports the frame
   assert.ok(map.blocked.some((v) => v === 1), 'the stroke painted obstacles');
   const r = await lastResult(page);
   assert.ok(r.ok, r.error);
+  // The route is longer than the TEB's horizon: the band covers the horizon, and the page says so
+  // in the table (badge and note, the core's words) and where the band ends.
+  const teb = r.stages.find((st) => st.stage === 'teb');
+  const horizon = await page.evaluate(() => window.amrplan.state.settings.stages.teb_horizon_m);
+  assert.ok(teb.routeM > teb.coveredM, `route ${teb.routeM} m, covered ${teb.coveredM} m`);
+  assert.ok(Math.abs(teb.coveredM - horizon) < 1e-6, `covered ${teb.coveredM} m, horizon ${horizon} m`);
+  assert.match(teb.partial || '', /covers .* of the route's/);
+  assert.equal(await page.locator('#metrics th[data-stage="teb"] .badge.partial').count(), 1, 'the TEB column carries a partial badge');
+  assert.match(await page.textContent('#metrics-note'), /^TEB covers/);
+  assert.equal(await page.isHidden('#metrics-note'), false);
   const sorted = frames.slice().sort((x, y) => x - y);
   console.log(`# 1024×1024 drawing: ${frames.length} frames, median ${sorted[sorted.length >> 1].toFixed(1)} ms, max ${max.toFixed(1)} ms (budget 100 ms; the machine is shared, so this is printed, not asserted); replan on release ${replan.toFixed(1)} ms`);
   // An opt-in hard budget for quiet machines.
