@@ -615,3 +615,30 @@ fn named_values_are_the_json_names_and_errors_list_them() {
         "{usage}"
     );
 }
+
+/// A leg longer than the TEB's horizon: the text and the JSON say how much the TEB covers, and a
+/// horizon of 0 covers the leg whole.
+#[test]
+fn plan_says_when_the_teb_covers_a_leg_only_to_its_horizon() {
+    let map = format!("{}/maps/demo-small.map", env!("CARGO_MANIFEST_DIR"));
+    let run = |horizon: &str, json: bool| {
+        let settings = format!(r#"{{"stages":{{"teb_horizon_m":{horizon}}}}}"#);
+        let mut args = vec!["plan", "--map", &map, "--start", "2,2", "--goal", "29,21", "--resolution", "0.5"];
+        args.extend(["--settings", &settings]);
+        if json {
+            args.push("--json");
+        }
+        let out = amrplan().args(&args).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let text = run("5", false);
+    assert!(text.contains("over the first 5.0 m of"), "{text}");
+    let json: serde_json::Value = serde_json::from_str(&run("5", true)).unwrap();
+    let teb = &json["stages"]["teb"];
+    assert_eq!(teb["whole"], false, "{teb}");
+    assert!((teb["covered_m"].as_f64().unwrap() - 5.0).abs() < 1e-9, "{teb}");
+    assert!(teb["path_m"].as_f64().unwrap() > 5.0, "{teb}");
+    let whole = run("0", false);
+    assert!(!whole.contains("over the first"), "{whole}");
+}

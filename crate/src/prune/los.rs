@@ -403,20 +403,11 @@ mod tests {
 
     #[test]
     fn fixpoint_equals_the_reference_on_random_maps() {
-        use crate::prune::test_maps::{Rng, blob_map, random_path};
+        use crate::prune::test_maps::{Rng, random_case};
         let mut rng = Rng(0x0dd_ba11);
         let mut passes_mattered = 0;
         for round in 0..200 {
-            let (w, h) = (4 + rng.below(50) as u32, 4 + rng.below(50) as u32);
-            let (percent, inner, outer) = (3 + rng.below(30), rng.below(2) as f64, rng.below(3) as f64);
-            let map = blob_map(&mut rng, w, h, percent, inner, outer);
-            let Some(path) = random_path(&mut rng, &map) else { continue };
-            let corner = [CornerRule::NoCutting, CornerRule::CutIfOneFree, CornerRule::Always][rng.below(3) as usize];
-            let cfg = PruneConfig {
-                keep_outer_cost: rng.below(2) == 0,
-                min_clearance_cells: [0.0, 0.0, 1.5, 2.2][rng.below(4) as usize],
-                ..PruneConfig::default()
-            };
+            let Some((map, path, corner, cfg)) = random_case(&mut rng, 4, 50) else { continue };
             let want = fixpoint_reference(&map, &path, corner, &cfg);
             assert_eq!(prune(&map, &path, corner, &cfg), want, "round {round}");
             passes_mattered += usize::from(want.len() > 2);

@@ -187,9 +187,10 @@ pub fn prune_path(map: &CostMap, path: &[Cell], corner: CornerRule, cfg: &PruneC
 /// Random maps and grid paths for the tests that compare a stage with its reference version.
 #[cfg(test)]
 pub(crate) mod test_maps {
+    use super::PruneConfig;
     use crate::distance::DistanceField;
     use crate::geom::Cell;
-    use crate::grid::{GridFrame, OccupancyGrid};
+    use crate::grid::{CornerRule, GridFrame, OccupancyGrid};
     use crate::risk::{CostMap, RiskConfig, Width};
     use crate::search::{SearchConfig, find_path};
 
@@ -236,5 +237,26 @@ pub(crate) mod test_maps {
         };
         let (a, b) = (pick()?, pick()?);
         find_path(map, a, b, &SearchConfig::default()).ok().map(|f| f.path.cells)
+    }
+
+    /// A random pruning case: a blob map of `min_side` to `min_side + span − 1` cells a side with
+    /// random zones, a path on it, a corner rule and settings (clearance floor, outer-cost rule);
+    /// `None` when the two picked cells are not connected.
+    pub fn random_case(
+        rng: &mut Rng,
+        min_side: u32,
+        span: u64,
+    ) -> Option<(CostMap, Vec<Cell>, CornerRule, PruneConfig)> {
+        let (w, h) = (min_side + rng.below(span) as u32, min_side + rng.below(span) as u32);
+        let (percent, inner, outer) = (3 + rng.below(30), rng.below(2) as f64, rng.below(3) as f64);
+        let map = blob_map(rng, w, h, percent, inner, outer);
+        let path = random_path(rng, &map)?;
+        let corner = [CornerRule::NoCutting, CornerRule::CutIfOneFree, CornerRule::Always][rng.below(3) as usize];
+        let cfg = PruneConfig {
+            keep_outer_cost: rng.below(2) == 0,
+            min_clearance_cells: [0.0, 0.0, 1.5, 2.2][rng.below(4) as usize],
+            ..PruneConfig::default()
+        };
+        Some((map, path, corner, cfg))
     }
 }

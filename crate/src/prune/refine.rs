@@ -125,7 +125,7 @@ fn surely_no_shorter(a: Cell, c: Cell, b: Cell, limit: f64) -> bool {
 mod tests {
     use super::*;
     use crate::prune::los;
-    use crate::prune::test_maps::{Rng, blob_map, random_path};
+    use crate::prune::test_maps::{Rng, random_case};
 
     /// The refinement as first written: every vertex looked at in every pass, moved in place
     /// (the reference for the pass that skips settled vertices).
@@ -213,17 +213,8 @@ mod tests {
         let mut rng = Rng(0xface_b00c);
         let mut moved = 0;
         for round in 0..150 {
-            let (w, h) = (6 + rng.below(45) as u32, 6 + rng.below(45) as u32);
-            let (percent, inner, outer) = (3 + rng.below(30), rng.below(2) as f64, rng.below(3) as f64);
-            let map = blob_map(&mut rng, w, h, percent, inner, outer);
-            let Some(path) = random_path(&mut rng, &map) else { continue };
-            let corner = [CornerRule::NoCutting, CornerRule::CutIfOneFree, CornerRule::Always][rng.below(3) as usize];
-            let cfg = PruneConfig {
-                keep_outer_cost: rng.below(2) == 0,
-                min_clearance_cells: [0.0, 0.0, 1.5, 2.2][rng.below(4) as usize],
-                refine_radius_cells: rng.below(7) as u32,
-                ..PruneConfig::default()
-            };
+            let Some((map, path, corner, cfg)) = random_case(&mut rng, 6, 45) else { continue };
+            let cfg = PruneConfig { refine_radius_cells: rng.below(7) as u32, ..cfg };
             // From the paper's kept points, and from the whole grid path (every vertex movable).
             let kept: Vec<Cell> = los::prune(&map, &path, corner, &cfg).into_iter().map(|i| path[i]).collect();
             for input in [kept, path.clone()] {

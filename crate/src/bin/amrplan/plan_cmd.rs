@@ -351,18 +351,10 @@ pub fn run(argv: &[String]) -> Result<(), String> {
         outln!("    {}", line(StageKind::Spline));
         match &leg.teb {
             TebOutcome::Ran(t) => outln!(
-                "  TEB trajectory: {} poses in {} band(s), {:.2} s{}",
+                "  TEB trajectory: {} poses in {} band(s), {:.2} s",
                 t.trajectory.points.len(),
                 t.windows,
-                t.trajectory.duration_s(),
-                if t.is_whole() {
-                    String::new()
-                } else {
-                    format!(
-                        ", the first {:.1} m of the leg's {:.1} m (stages.teb_horizon_m {}; 0 = the whole leg)",
-                        t.covered_m, t.path_m, cfg.stages.teb_horizon_m
-                    )
-                }
+                t.trajectory.duration_s()
             ),
             TebOutcome::Failed(e) => outln!("  TEB: none ({e})"),
             TebOutcome::Off => outln!("  TEB: off"),
@@ -393,7 +385,10 @@ fn stage_line(s: &plan::StageReport) -> String {
         out += &format!(", max wheel speed {w:.3} m/s");
     }
     if let Some(c) = s.coverage.filter(|c| !c.is_whole()) {
-        out += &format!(", over the first {:.1} m of {:.1} m (TEB horizon)", c.covered_m, c.route_m);
+        out += &format!(
+            ", over the first {:.1} m of {:.1} m (the TEB horizon, stages.teb_horizon_m; 0 covers the whole leg)",
+            c.covered_m, c.route_m
+        );
     }
     if s.micros > 0.0 {
         out += &format!(", stage {:.0} µs", s.micros);
