@@ -4,7 +4,8 @@
 //! - `edt` / `edt_into`: [`DistanceField::compute`] (fresh buffers) and `compute_into` (reused).
 //! - `costmap_rebuild`: [`CostMap::rebuild`] with the default risk zones.
 //! - `row_quadratic`: the same separable split, but each row done by trying every column
-//!   (O(W²H) instead of O(WH)) — what the lower envelope saves.
+//!   (O(W²H) instead of O(WH)) — what the lower envelope saves; on maps of more than 256 rows
+//!   timed on 256 of them (`row_quadratic_rows`) and scaled to all.
 //! - `brute_force`: nearest obstacle by trying every obstacle, timed on a sample of cells and
 //!   scaled to the whole map (the sample is also checked against the EDT).
 //!
@@ -19,6 +20,9 @@ use amrplan::grid::{GridFrame, OccupancyGrid};
 use amrplan::limits::{BENCH_MAP_SIDE_CELLS, BENCH_RUNS, BENCH_SAMPLES, DENSITY, Limits};
 use amrplan::risk::{CostMap, RiskConfig};
 use std::time::Instant;
+
+/// Rows the quadratic baseline computes at most (spread over the map, time scaled to all rows).
+const QUADRATIC_ROWS: usize = 256;
 
 /// The checked options of `bench distance`.
 pub struct Options {
@@ -96,9 +100,15 @@ pub fn run(argv: &[String]) -> Result<(), String> {
     let rebuild = fastest(
         (0..reps).map(|_| time(&mut || map.rebuild(&grid, &field, &config).expect("validated above"))).collect(),
     );
+    // The quadratic rows take O(W²) each (minutes on a 4096² map): on big maps a spread of rows
+    // is timed and checked, and the time scaled to every row.
+    let h = grid.height() as usize;
+    let rows: Vec<usize> = (0..h).step_by(h.div_ceil(QUADRATIC_ROWS)).collect();
     let mut quad = Vec::new();
-    let row_quadratic = fastest((0..3).map(|_| time(&mut || quad = row_quadratic_edt(&grid))).collect());
-    if quad != field.squared() {
+    let rows_ms = fastest((0..3).map(|_| time(&mut || quad = row_quadratic_edt(&grid, &rows))).collect());
+    let row_quadratic = rows_ms * h as f64 / rows.len() as f64;
+    let w = grid.width() as usize;
+    if rows.iter().zip(&quad).any(|(&y, got)| got[..] != field.squared()[y * w..(y + 1) * w]) {
         return Err("row_quadratic baseline disagrees with the EDT".into());
     }
     // Brute force on a deterministic sample of cells.
@@ -137,11 +147,12 @@ pub fn run(argv: &[String]) -> Result<(), String> {
     outln!(
         "{{\"bench\":\"distance\",\"map\":\"{name}\",\"width\":{},\"height\":{},\"obstacles\":{},\"reps\":{reps},\
 \"edt_ms\":{edt:.3},\"edt_into_ms\":{edt_into:.3},\"edt_one_thread_ms\":{edt_serial:.3},\"costmap_rebuild_ms\":{rebuild:.3},\
-\"row_quadratic_ms\":{row_quadratic:.1},\"brute_force_ms_extrapolated\":{brute_ms:.0},\"brute_sample_cells\":{},\
+\"row_quadratic_ms\":{row_quadratic:.1},\"row_quadratic_rows\":{},\"brute_force_ms_extrapolated\":{brute_ms:.0},\"brute_sample_cells\":{},\
 \"brute_sample_agrees\":{agree},\"speedup_vs_row_quadratic\":{:.1},\"speedup_vs_brute_force\":{:.0}}}",
         grid.width(),
         grid.height(),
         obstacles.len(),
+        rows.len(),
         picks.len(),
         row_quadratic / edt_into,
         brute_ms / edt_into,
@@ -181,9 +192,9 @@ fn blob_map(size: u32, density: f64, seed: u64) -> Result<OccupancyGrid, amrplan
     Ok(grid)
 }
 
-/// The squared EDT with the column pass done as in the library but each row by a full minimum over
-/// its columns.
-fn row_quadratic_edt(grid: &OccupancyGrid) -> Vec<u32> {
+/// The squared EDT of the rows `rows` with the column pass done as in the library but each row by
+/// a full minimum over its columns.
+fn row_quadratic_edt(grid: &OccupancyGrid, rows: &[usize]) -> Vec<Vec<u32>> {
     let (w, h) = (grid.width() as usize, grid.height() as usize);
     const FAR: u64 = 1 << 20;
     let mut g = vec![FAR; w * h];
@@ -199,17 +210,18 @@ fn row_quadratic_edt(grid: &OccupancyGrid) -> Vec<u32> {
             g[y * w + x] = g[y * w + x].min(d);
         }
     }
-    let mut out = vec![0u32; w * h];
-    for y in 0..h {
-        let row = &g[y * w..(y + 1) * w];
-        for x in 0..w {
-            let best = (0..w)
-                .filter(|&q| row[q] < FAR)
-                .map(|q| (x.abs_diff(q) as u64).pow(2) + row[q] * row[q])
-                .min()
-                .map_or(u32::MAX, |d| d as u32);
-            out[y * w + x] = best;
-        }
-    }
-    out
+    rows.iter()
+        .map(|&y| {
+            let row = &g[y * w..(y + 1) * w];
+            (0..w)
+                .map(|x| {
+                    (0..w)
+                        .filter(|&q| row[q] < FAR)
+                        .map(|q| (x.abs_diff(q) as u64).pow(2) + row[q] * row[q])
+                        .min()
+                        .map_or(u32::MAX, |d| d as u32)
+                })
+                .collect()
+        })
+        .collect()
 }
