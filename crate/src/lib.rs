@@ -75,6 +75,7 @@ pub mod search;
 pub mod sim;
 pub mod spline;
 pub mod teb;
+mod threads;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
