@@ -203,7 +203,154 @@ pub fn path_risk_cost(map: &CostMap, points: &[Vec2]) -> f64 {
 /// centres of the first and last cell, every segment is [`segment_clear`] (or, where the input's
 /// own segment was kept, in [`los::line_of_sight`] as before), and it is never longer than the
 /// input. `cfg.corridor_cells == 0` returns the cell centres unchanged.
+///
+/// A route whose corridor holds at most [`MAX_CANDIDATES`] nodes is searched whole. A longer
+/// one is pulled in pieces of about [`PIECE_NODES`] nodes, whose boundaries are decided
+/// in one pass while the corners are collected, then once more around each boundary, in a
+/// window from three quarters into the piece before it to a quarter into the piece after it,
+/// so that no first-pass boundary (a vertex of the input, not pulled) stays where it was when
+/// pulling it shortens the path.
 pub fn pull(map: &CostMap, cells: &[Cell], cfg: &PruneConfig) -> Vec<Vec2> {
+    let route: Vec<Vec2> = cells.iter().map(|&c| cell_point(c)).collect();
+    // A single segment in sight is already the shortest path between its ends.
+    if cfg.corridor_cells == 0 || route.len() <= 2 {
+        return route;
+    }
+    let mut seen = SeenPoints::new(map);
+    let r = cfg.corridor_cells.min(MAX_CORRIDOR_CELLS) as i32;
+    // A route whose corridor holds few enough nodes is searched whole: the shortest path over
+    // all of them, and one risk-cost comparison for the whole route.
+    if let Some(nodes) = corridor_candidates(map, &route, r, cfg.corner_margin_cells, &mut seen) {
+        let mut out = vec![route[0]];
+        take_better(map, &route, &nodes, cfg, &mut out);
+        return out;
+    }
+    let mut first = vec![route[0]];
+    let starts = pull_in_pieces(map, &route, cfg, &mut seen, &mut first);
+    if starts.len() < 2 {
+        return first;
+    }
+    // Piece k of the first pass is first[starts[k]..=starts[k + 1]] (the last one ends at the
+    // end). Each boundary between two is pulled again in a window from three quarters into the
+    // piece before it to a quarter into the piece after it; the rest is already taut.
+    let ends: Vec<usize> = starts.iter().copied().chain(std::iter::once(first.len() - 1)).collect();
+    let mut out = vec![first[0]];
+    let mut copied = 0;
+    for k in 1..starts.len() {
+        let (a, b, c) = (ends[k - 1], ends[k], ends[k + 1]);
+        let (lo, hi) = (a + 3 * (b - a) / 4, b + (c - b) / 4);
+        out.extend_from_slice(&first[copied + 1..=lo]);
+        pull_piece(map, &first[lo..=hi], cfg, &mut seen, &mut out);
+        copied = hi;
+    }
+    out.extend_from_slice(&first[copied + 1..]);
+    out
+}
+
+/// The number of nodes (ends, vertices, corners) at which [`pull`]'s first pass closes a piece.
+/// The visibility search is quadratic in a piece's nodes and the pieces' count is linear in
+/// them, so the whole pass is linear in this; smaller pieces leave more first-pass boundaries
+/// for the second pass to pull.
+pub const PIECE_NODES: usize = 64;
+
+/// [`pull`]'s first pass: appends the pulled `route` (without its first point) to `out`, in
+/// pieces decided while the corners are collected, and returns where in `out` each piece starts.
+fn pull_in_pieces(
+    map: &CostMap,
+    route: &[Vec2],
+    cfg: &PruneConfig,
+    seen: &mut SeenPoints,
+    out: &mut Vec<Vec2>,
+) -> Vec<usize> {
+    let r = cfg.corridor_cells.min(MAX_CORRIDOR_CELLS) as i32;
+    let mut starts = Vec::new();
+    let mut corners: Vec<(i32, i32, usize)> = Vec::new();
+    let mut start = 0;
+    let mut i = 0;
+    while i + 1 < route.len() {
+        let mark = corners.len();
+        collect_corners(map, route[i], route[i + 1], r, seen, &mut corners);
+        let segments = i + 1 - start;
+        let nodes = segments + 1 + corners.len();
+        if (segments >= 3 && nodes > PIECE_NODES) || (segments == 2 && nodes > MAX_CANDIDATES) {
+            // Close the piece before segment i (at vertex i; when it is a single segment, as it
+            // is), and start the next one there: segment i's corners are collected again, since
+            // some were already marked as the previous piece's.
+            corners.truncate(mark);
+            starts.push(out.len() - 1);
+            pull_collected(map, &route[start..=i], &corners, cfg, out);
+            seen.clear();
+            corners.clear();
+            start = i;
+            continue;
+        }
+        i += 1;
+    }
+    seen.clear();
+    starts.push(out.len() - 1);
+    pull_collected(map, &route[start..], &corners, cfg, out);
+    starts
+}
+
+/// Collects the convex corners (`(y, x, which cell is blocked)`, see [`convex_corner`]) within
+/// `r` cells of the cells the segment `a → b` touches that `seen` has not marked yet, and marks
+/// them.
+fn collect_corners(
+    map: &CostMap,
+    a: Vec2,
+    b: Vec2,
+    r: i32,
+    seen: &mut SeenPoints,
+    corners: &mut Vec<(i32, i32, usize)>,
+) {
+    touched_cells(a, b, |c| {
+        for y in c.y - r..=c.y + r + 1 {
+            seen.mark_run(y, c.x - r, c.x + r + 1, |x| {
+                if let Some(k) = convex_corner(map, x, y) {
+                    corners.push((y, x, k));
+                }
+                true
+            });
+        }
+        true
+    });
+}
+
+/// Appends the pulled version of `route` (without its first point) to `out`, searching the
+/// route's own vertices and the corridor's `corners` (as [`collect_corners`] found them).
+fn pull_collected(
+    map: &CostMap,
+    route: &[Vec2],
+    corners: &[(i32, i32, usize)],
+    cfg: &PruneConfig,
+    out: &mut Vec<Vec2>,
+) {
+    if route.len() <= 2 {
+        out.extend_from_slice(&route[1..]);
+        return;
+    }
+    let mut sorted = corners.to_vec();
+    sorted.sort_unstable();
+    let nodes = search_nodes(route, &sorted, cfg.corner_margin_cells);
+    take_better(map, route, &nodes, cfg, out);
+}
+
+/// Appends to `out` (without its first point) the visibility search's path over `nodes` when it
+/// is shorter than `route` and, with [`PruneConfig::keep_outer_cost`], costs no more; else `route`.
+fn take_better(map: &CostMap, route: &[Vec2], nodes: &[Node], cfg: &PruneConfig, out: &mut Vec<Vec2>) {
+    let old_len = polyline_length(route);
+    let better = visibility_search(map, nodes, old_len, cfg).filter(|p| {
+        polyline_length(p) < old_len - 1e-9
+            && (!cfg.keep_outer_cost || path_risk_cost(map, p) <= path_risk_cost(map, route) + los::COST_TOL)
+    });
+    out.extend_from_slice(&better.as_deref().unwrap_or(route)[1..]);
+}
+
+/// [`pull`] as it was before the pieces were decided in one pass: the whole route in one search
+/// when its corridor has at most [`MAX_CANDIDATES`] nodes, else split at its middle vertex and
+/// each half collected again. The reference the benches and tests compare [`pull`] with.
+#[doc(hidden)]
+pub fn pull_reference(map: &CostMap, cells: &[Cell], cfg: &PruneConfig) -> Vec<Vec2> {
     let route: Vec<Vec2> = cells.iter().map(|&c| cell_point(c)).collect();
     if cfg.corridor_cells == 0 || route.len() < 2 {
         return route;
@@ -214,7 +361,9 @@ pub fn pull(map: &CostMap, cells: &[Cell], cfg: &PruneConfig) -> Vec<Vec2> {
     out
 }
 
-/// Appends the pulled version of `route` (without its first point) to `out`.
+/// Appends the pulled version of `route` (without its first point) to `out`: in one search when
+/// its corridor has at most [`MAX_CANDIDATES`] nodes, else in two halves split at its middle
+/// vertex, recursively.
 fn pull_piece(map: &CostMap, route: &[Vec2], cfg: &PruneConfig, seen: &mut SeenPoints, out: &mut Vec<Vec2>) {
     if route.len() <= 2 {
         // A single segment in sight is already the shortest path between its ends.
@@ -228,12 +377,7 @@ fn pull_piece(map: &CostMap, route: &[Vec2], cfg: &PruneConfig, seen: &mut SeenP
         pull_piece(map, &route[mid..], cfg, seen, out);
         return;
     };
-    let old_len = polyline_length(route);
-    let better = visibility_search(map, &candidates, old_len, cfg).filter(|p| {
-        polyline_length(p) < old_len - 1e-9
-            && (!cfg.keep_outer_cost || path_risk_cost(map, p) <= path_risk_cost(map, route) + los::COST_TOL)
-    });
-    out.extend_from_slice(&better.as_deref().unwrap_or(route)[1..]);
+    take_better(map, route, &candidates, cfg, out);
 }
 
 /// A node of the visibility search: a point and, for a corner, which lines through it are
@@ -326,15 +470,11 @@ fn corridor_candidates(map: &CostMap, route: &[Vec2], r: i32, margin: f64, seen:
     if route.len() > MAX_CANDIDATES {
         return None;
     }
-    let (first, last) = (route[0], route[route.len() - 1]);
-    let free = |at| Node { at, tangent: 0.0 };
-    let mut pts = vec![free(first), free(last)];
-    pts.extend(route[1..route.len() - 1].iter().map(|&p| free(p)));
     // The corners of the corridor's cells: cell (x, y) within r of a touched cell has corners
     // x..=x+1 on grid rows y and y+1. Each grid point is looked at once (the corridors of
     // neighbouring cells overlap almost entirely), and the collection stops at the cap.
     let mut corners: Vec<(i32, i32, usize)> = Vec::new();
-    let room = MAX_CANDIDATES - pts.len();
+    let room = MAX_CANDIDATES - route.len();
     let mut within = true;
     for w in route.windows(2) {
         within = touched_cells(w[0], w[1], |c| {
@@ -356,15 +496,27 @@ fn corridor_candidates(map: &CostMap, route: &[Vec2], r: i32, margin: f64, seen:
         return None;
     }
     corners.sort_unstable();
+    Some(search_nodes(route, &corners, margin))
+}
+
+/// The search's nodes of a piece: its two ends first, then its interior vertices, then the
+/// `corners` (`(y, x, which cell is blocked)`, in the order given), each moved `margin` into the
+/// free cell diagonally opposite its blocked one.
+fn search_nodes(route: &[Vec2], corners: &[(i32, i32, usize)], margin: f64) -> Vec<Node> {
+    let free = |at| Node { at, tangent: 0.0 };
+    let mut pts = Vec::with_capacity(route.len() + corners.len());
+    pts.push(free(route[0]));
+    pts.push(free(route[route.len() - 1]));
+    pts.extend(route[1..route.len() - 1].iter().map(|&p| free(p)));
     // Away from the one blocked cell (up-left, up-right, down-left, down-right of the grid
     // point), into the diagonally opposite free one.
     let away = [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)];
-    for (y, x, k) in corners {
+    for &(y, x, k) in corners {
         let (ox, oy) = away[k];
         let tangent = if k == 0 || k == 3 { 1.0 } else { -1.0 };
         pts.push(Node { at: Vec2::new(x as f64 + ox * margin, y as f64 + oy * margin), tangent });
     }
-    Some(pts)
+    pts
 }
 
 /// Which of the four cells around grid point `(x, y)` (up-left, up-right, down-left,
@@ -759,6 +911,78 @@ mod tests {
             shorter += usize::from(want.is_some_and(|p| polyline_length(&p) < polyline_length(&route) - 1e-9));
         }
         assert!(shorter > 20, "only {shorter} searches found a shorter path");
+    }
+
+    /// Long routes (corridors of more than [`MAX_CANDIDATES`] nodes) go through the pieces:
+    /// the result keeps the ends, touches no blocked cell, is never longer than the input nor,
+    /// with keep_outer_cost, dearer, and stays within a small ratio of the whole-route reference.
+    #[test]
+    fn pieces_keep_the_guarantees_and_stay_near_the_reference_on_big_maps() {
+        use crate::prune::test_maps::{Rng, blob_map};
+        use crate::search::{SearchConfig, find_path};
+        let mut rng = Rng(0x9ece_5a11);
+        let (mut pieced, mut shorter, mut worst) = (0, 0, 1.0f64);
+        let mut worst_refined = 1.0f64;
+        for round in 0..40 {
+            let side = 150 + rng.below(150) as i32;
+            let (percent, inner, outer) = (8 + rng.below(25), rng.below(2) as f64, rng.below(3) as f64);
+            let map = blob_map(&mut rng, side as u32, side as u32, percent, inner, outer);
+            // Corner to corner, for long routes.
+            let (Some(a), Some(b)) =
+                (map.nearest_free(Cell::new(0, 0)), map.nearest_free(Cell::new(side - 1, side - 1)))
+            else {
+                continue;
+            };
+            let Ok(found) = find_path(&map, a, b, &SearchConfig::default()) else { continue };
+            let path = found.path.cells;
+            let cfg = PruneConfig {
+                keep_outer_cost: rng.below(2) == 0,
+                corridor_cells: 3 + rng.below(6) as u32,
+                ..PruneConfig::default()
+            };
+            // What the pipeline pulls (the refined kept cells), or every grid-path cell a vertex
+            // (the most vertices per piece, so the narrowest second-pass windows).
+            let corner = CornerRule::NoCutting;
+            let cells: Vec<Cell> = if round % 2 == 0 {
+                let kept: Vec<Cell> = los::prune(&map, &path, corner, &cfg).into_iter().map(|i| path[i]).collect();
+                crate::prune::refine(&map, &kept, corner, &cfg)
+            } else {
+                path.clone()
+            };
+            let route: Vec<Vec2> = cells.iter().map(|&c| cell_point(c)).collect();
+            let mut seen = SeenPoints::new(&map);
+            let r = cfg.corridor_cells as i32;
+            if corridor_candidates(&map, &route, r, cfg.corner_margin_cells, &mut seen).is_some() {
+                continue;
+            }
+            pieced += 1;
+            let got = pull(&map, &cells, &cfg);
+            assert_eq!((got[0], got[got.len() - 1]), (route[0], route[route.len() - 1]), "round {round}");
+            for w in got.windows(2) {
+                // A segment of the input kept as it was is in line of sight between cell centres,
+                // which may pass a corner the stricter segment_clear refuses.
+                let kept = route.windows(2).any(|v| v == w);
+                assert!(kept || segment_clear(&map, w[0], w[1]), "round {round}: {} → {}", w[0], w[1]);
+            }
+            let (len, old_len) = (polyline_length(&got), polyline_length(&route));
+            assert!(len <= old_len + 1e-9, "round {round}: {len} > {old_len}");
+            if cfg.keep_outer_cost {
+                assert!(path_risk_cost(&map, &got) <= path_risk_cost(&map, &route) + 1e-6, "round {round}");
+            }
+            let reference = polyline_length(&pull_reference(&map, &cells, &cfg));
+            worst = worst.max(len / reference);
+            if round % 2 == 0 {
+                worst_refined = worst_refined.max(len / reference);
+            }
+            shorter += usize::from(len < old_len - 1e-9);
+        }
+        assert!(pieced >= 15 && shorter >= 10, "{pieced} routes in pieces, {shorter} pulled shorter");
+        // Pieces cannot move a bend that a first-pass boundary and its window both miss, nor
+        // accept a piece that costs more where the whole route would have paid for it elsewhere.
+        assert!(worst <= 1.02, "pieces {worst:.4} × the whole-route reference, {worst_refined:.4} on refined routes");
+        eprintln!(
+            "{pieced} routes in pieces, {shorter} pulled shorter, worst {worst:.5} × the reference, {worst_refined:.5} on refined routes"
+        );
     }
 
     #[test]
