@@ -20,9 +20,14 @@
 //! what post-smoothing alone cannot do (Nash et al., "Theta*", AAAI 2007).
 //!
 //! The result is never longer than the input, and with [`PruneConfig::keep_outer_cost`] it is
-//! only taken when it enters no more outer-zone cost than the input. A long path is cut into
-//! pieces at its own vertices so that no piece has more than [`MAX_CANDIDATES`] corners to
-//! search (the visibility search is quadratic in them).
+//! only taken when it enters no more outer-zone cost than the input. The visibility search is
+//! quadratic in its nodes, so a route whose corridor holds more than [`MAX_CANDIDATES`] of them
+//! is pulled in pieces of about [`PIECE_NODES`], cut at its own vertices in one pass while the
+//! corners are collected, and each cut is pulled again in a window around it (see [`pull`]):
+//! linear in the route's length. A piece is compared with the part of the route it replaces
+//! alone, so it can neither find a bend that would need a wider stretch nor pay for a dearer
+//! piece with a cheaper one elsewhere: on long routes the result can be a little longer than one
+//! search over the whole corridor would give (`pull_reference`; the tests bound the ratio).
 
 use super::los;
 use super::{MAX_CORRIDOR_CELLS, PruneConfig};
@@ -39,7 +44,8 @@ use std::collections::BinaryHeap;
 /// Cells.
 pub const CORNER_MARGIN_CELLS: f64 = 0.01;
 
-/// The most corners one visibility search may take; longer paths are pulled piece by piece.
+/// The most nodes one visibility search over a whole route may take; routes with more are pulled
+/// in pieces of [`PIECE_NODES`].
 pub const MAX_CANDIDATES: usize = 500;
 
 /// Distance below which a segment counts as touching a cell (rounding, not geometry).
