@@ -25,6 +25,27 @@ pub(crate) fn join<A, B: Send>(a: impl FnOnce() -> A, b: impl Fn() -> B + Sync) 
     })
 }
 
+/// `f` over every item, in order, the first half of the items on this thread and the second on
+/// another (see [`join`]); each half starts from its own `scratch()`, which `f` may use as work
+/// space (so the halves share nothing mutable).
+pub(crate) fn map_halves<T: Sync, S, R: Send>(
+    items: &[T],
+    scratch: impl Fn() -> S + Sync,
+    f: impl Fn(&mut S, &T) -> R + Sync,
+) -> Vec<R> {
+    let run = |part: &[T]| {
+        let mut s = scratch();
+        part.iter().map(|t| f(&mut s, t)).collect::<Vec<R>>()
+    };
+    if items.len() < 2 {
+        return run(items);
+    }
+    let (left, right) = items.split_at(items.len() / 2);
+    let (mut out, rest) = join(|| run(left), || run(right));
+    out.extend(rest);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -37,6 +58,26 @@ mod tests {
             || xs.iter().filter(|&&x| x % 2 == 1).sum::<u64>(),
         );
         assert_eq!((evens, odds), (24_995_000, 25_000_000));
+    }
+
+    #[test]
+    fn halves_come_back_in_order_each_with_its_own_scratch() {
+        for n in [0usize, 1, 2, 3, 10, 101] {
+            let items: Vec<usize> = (0..n).collect();
+            // The scratch counts the items its half has seen: each half starts again from 0.
+            let got = map_halves(
+                &items,
+                || 0usize,
+                |seen, &x| {
+                    *seen += 1;
+                    (x * x, *seen)
+                },
+            );
+            let squares: Vec<usize> = got.iter().map(|g| g.0).collect();
+            assert_eq!(squares, items.iter().map(|x| x * x).collect::<Vec<_>>());
+            let restarts = got.iter().filter(|g| g.1 == 1).count();
+            assert_eq!(restarts, if n >= 2 { 2 } else { n });
+        }
     }
 
     #[test]

@@ -34,6 +34,7 @@ use super::{MAX_CORRIDOR_CELLS, PruneConfig};
 use crate::clearance::{self, cell_point};
 use crate::geom::{Cell, Vec2, polyline_length};
 use crate::risk::CostMap;
+use crate::threads;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -231,22 +232,52 @@ pub fn pull(map: &CostMap, cells: &[Cell], cfg: &PruneConfig) -> Vec<Vec2> {
         take_better(map, &route, &nodes, cfg, &mut out);
         return out;
     }
+    // First pass: the pieces are decided in one sequential sweep (the corner collection marks
+    // grid points as it goes), then searched independently, on two threads on native builds.
+    let pieces = pieces_of(map, &route, r, &mut seen);
+    let pulled = threads::map_halves(
+        &pieces,
+        || (),
+        |_, piece| {
+            let mut out = Vec::new();
+            pull_collected(map, &route[piece.from..=piece.to], &piece.corners, cfg, &mut out);
+            out
+        },
+    );
     let mut first = vec![route[0]];
-    let starts = pull_in_pieces(map, &route, cfg, &mut seen, &mut first);
+    let mut starts = Vec::with_capacity(pieces.len());
+    for part in pulled {
+        starts.push(first.len() - 1);
+        first.extend(part);
+    }
     if starts.len() < 2 {
         return first;
     }
     // Piece k of the first pass is first[starts[k]..=starts[k + 1]] (the last one ends at the
     // end). Each boundary between two is pulled again in a window from three quarters into the
-    // piece before it to a quarter into the piece after it; the rest is already taut.
+    // piece before it to a quarter into the piece after it; the rest is already taut. The
+    // windows do not overlap, so they too are pulled independently.
     let ends: Vec<usize> = starts.iter().copied().chain(std::iter::once(first.len() - 1)).collect();
+    let windows: Vec<(usize, usize)> = (1..starts.len())
+        .map(|k| {
+            let (a, b, c) = (ends[k - 1], ends[k], ends[k + 1]);
+            (a + 3 * (b - a) / 4, b + (c - b) / 4)
+        })
+        .collect();
+    let repulled = threads::map_halves(
+        &windows,
+        || SeenPoints::new(map),
+        |seen, &(lo, hi)| {
+            let mut out = Vec::new();
+            pull_piece(map, &first[lo..=hi], cfg, seen, &mut out);
+            out
+        },
+    );
     let mut out = vec![first[0]];
     let mut copied = 0;
-    for k in 1..starts.len() {
-        let (a, b, c) = (ends[k - 1], ends[k], ends[k + 1]);
-        let (lo, hi) = (a + 3 * (b - a) / 4, b + (c - b) / 4);
+    for (&(lo, hi), part) in windows.iter().zip(repulled) {
         out.extend_from_slice(&first[copied + 1..=lo]);
-        pull_piece(map, &first[lo..=hi], cfg, &mut seen, &mut out);
+        out.extend(part);
         copied = hi;
     }
     out.extend_from_slice(&first[copied + 1..]);
@@ -259,17 +290,18 @@ pub fn pull(map: &CostMap, cells: &[Cell], cfg: &PruneConfig) -> Vec<Vec2> {
 /// for the second pass to pull.
 pub const PIECE_NODES: usize = 64;
 
-/// [`pull`]'s first pass: appends the pulled `route` (without its first point) to `out`, in
-/// pieces decided while the corners are collected, and returns where in `out` each piece starts.
-fn pull_in_pieces(
-    map: &CostMap,
-    route: &[Vec2],
-    cfg: &PruneConfig,
-    seen: &mut SeenPoints,
-    out: &mut Vec<Vec2>,
-) -> Vec<usize> {
-    let r = cfg.corridor_cells.min(MAX_CORRIDOR_CELLS) as i32;
-    let mut starts = Vec::new();
+/// One piece of [`pull`]'s first pass: the route's vertices `from..=to` and the corridor's
+/// corners around them.
+struct Piece {
+    from: usize,
+    to: usize,
+    corners: Vec<(i32, i32, usize)>,
+}
+
+/// [`pull`]'s first pass: cuts `route` into pieces of about [`PIECE_NODES`] nodes, decided while
+/// the corners are collected.
+fn pieces_of(map: &CostMap, route: &[Vec2], r: i32, seen: &mut SeenPoints) -> Vec<Piece> {
+    let mut pieces = Vec::new();
     let mut corners: Vec<(i32, i32, usize)> = Vec::new();
     let mut start = 0;
     let mut i = 0;
@@ -283,19 +315,16 @@ fn pull_in_pieces(
             // is), and start the next one there: segment i's corners are collected again, since
             // some were already marked as the previous piece's.
             corners.truncate(mark);
-            starts.push(out.len() - 1);
-            pull_collected(map, &route[start..=i], &corners, cfg, out);
+            pieces.push(Piece { from: start, to: i, corners: std::mem::take(&mut corners) });
             seen.clear();
-            corners.clear();
             start = i;
             continue;
         }
         i += 1;
     }
     seen.clear();
-    starts.push(out.len() - 1);
-    pull_collected(map, &route[start..], &corners, cfg, out);
-    starts
+    pieces.push(Piece { from: start, to: route.len() - 1, corners });
+    pieces
 }
 
 /// Collects the convex corners (`(y, x, which cell is blocked)`, see [`convex_corner`]) within
