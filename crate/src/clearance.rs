@@ -22,9 +22,9 @@
 //!
 //! Minima over many points or over a polyline ([`polyline_clearance_cells`],
 //! [`min_clearance_of_points_cells`]) are a branch and bound: every piece of the path (at most
-//! [`PIECE_CELLS`] long) gets its O(1) lower bound, the pieces are visited from the lowest bound
-//! up, and the exact query runs only until the lowest remaining bound exceeds the best exact
-//! value found, which on any map touches a handful of pieces near the minimum.
+//! [`PIECE_CELLS`] long) has its O(1) lower bound; the piece in the cell nearest to an obstacle
+//! is measured exactly first, and then, in order along the path, only the pieces whose bound is
+//! below the best exact value so far (two passes over the path, no list of pieces, no sort).
 
 use crate::distance::ClearanceField;
 use crate::geom::{Cell, Point, Vec2};
@@ -192,51 +192,108 @@ pub fn clearance_below_cells(map: &CostMap, p: Vec2, limit: f64) -> f64 {
     nearest_within(map, p, p, limit).map_or(limit.max(lo), |(_, d)| d)
 }
 
-/// A piece of a path with the O(1) lower bound of its clearance.
-struct Piece {
-    bound: f64,
-    a: Vec2,
-    b: Vec2,
+/// What a minimum is taken over: the points of a polyline, or separate points.
+#[derive(Clone, Copy)]
+enum Pieces<'a> {
+    /// Every point of the polyline through these vertices.
+    Polyline(&'a [Vec2]),
+    /// These points only.
+    Points(&'a [Vec2]),
 }
 
-/// Appends the pieces of the segment `a → b` (at most [`PIECE_CELLS`] long each).
-fn push_pieces(map: &CostMap, a: Vec2, b: Vec2, out: &mut Vec<Piece>) {
-    let len = (b - a).length();
-    let n = ((len / PIECE_CELLS).ceil() as usize).clamp(1, 1 << 24);
-    for i in 0..n {
-        let (p, q) = (a + (b - a) * (i as f64 / n as f64), a + (b - a) * ((i + 1) as f64 / n as f64));
-        let m = (p + q) * 0.5;
-        let bound = clearance_bounds_cells(map, m).0 - 0.5 * (q - p).length();
-        out.push(Piece { bound, a: p, b: q });
+impl Pieces<'_> {
+    /// Calls `f(p, q, h)` for every piece `p → q`, in order: the polyline's segments cut into
+    /// pieces at most [`PIECE_CELLS`] long (`h` at least half a piece's length), or each point as
+    /// a piece of length 0.
+    fn for_each(self, mut f: impl FnMut(Vec2, Vec2, f64)) {
+        match self {
+            Pieces::Polyline(points) => for_each_piece(points, f),
+            Pieces::Points(points) => points.iter().for_each(|&p| f(p, p, 0.0)),
+        }
     }
 }
 
-/// Branch and bound over pieces: the smallest exact clearance among them.
+/// Calls `f(p, q, h)` for every piece `p → q` of the polyline (at most [`PIECE_CELLS`] long
+/// each, `h` at least half its length), in order.
+fn for_each_piece(points: &[Vec2], mut f: impl FnMut(Vec2, Vec2, f64)) {
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = (b - a).length();
+        let n = ((len / PIECE_CELLS).ceil() as usize).clamp(1, 1 << 24);
+        // Rounding of the endpoints below moves them by far less than this margin.
+        let h = 0.5 * len / n as f64 * (1.0 + 1e-12);
+        for i in 0..n {
+            let (p, q) = (a + (b - a) * (i as f64 / n as f64), a + (b - a) * ((i + 1) as f64 / n as f64));
+            f(p, q, h);
+        }
+    }
+}
+
+/// The cell of the distance transform that anchors the bounds of `p` (the on-map cell nearest
+/// to it), or `None` for a point that is not finite.
+fn anchor_cell(map: &CostMap, p: Vec2) -> Option<Cell> {
+    if !p.is_finite() {
+        return None;
+    }
+    let clamp = |v: f64, n: u32| (v.floor().max(0.0).min(n as f64 - 1.0)) as i32;
+    Some(Cell::new(clamp(p.x, map.width()), clamp(p.y, map.height())))
+}
+
+/// The smallest exact clearance over the pieces of a polyline (points when `h` is 0): a branch
+/// and bound in two passes and no sort.
 ///
-/// The piece of the lowest bound is measured first; only the pieces whose bound is below that
-/// value can hold a smaller one, and only they are sorted and visited from the lowest bound up
-/// (on a long path a few of its hundreds of thousands of pieces).
-fn min_over_pieces(map: &CostMap, pieces: Vec<Piece>) -> f64 {
-    let Some(first) = pieces.iter().min_by(|x, y| x.bound.total_cmp(&y.bound)) else {
+/// The first pass finds the piece in the cell nearest to an obstacle (no square root: the
+/// squared distances are integers) and measures it exactly: a value close to the minimum. The
+/// second visits every piece in order and measures only those whose O(1) lower bound
+/// `D(c) − |m − centre(c)| − h` is below the best value so far, comparing squares (and the
+/// square root of `D(c)²` only when the cell changes). Bounds are lower bounds and the exact
+/// queries exact, so the result is the exact minimum whatever the order of the visits.
+fn min_over_pieces(map: &CostMap, pieces: Pieces<'_>) -> f64 {
+    let mut seed: Option<(u32, Vec2, Vec2)> = None;
+    pieces.for_each(|p, q, _| {
+        let m = (p + q) * 0.5;
+        if let Some(sq) = anchor_cell(map, m).and_then(|c| map.obstacle_distance_sq(c))
+            && seed.is_none_or(|(best, _, _)| sq < best)
+        {
+            seed = Some((sq, p, q));
+        }
+    });
+    let Some((_, p, q)) = seed else {
         return f64::INFINITY;
     };
-    let mut best = f64::INFINITY;
-    if first.bound >= best {
-        return best;
-    }
-    if let Some((_, d)) = nearest_within(map, first.a, first.b, best) {
-        best = d;
-    }
-    let mut rest: Vec<&Piece> = pieces.iter().filter(|p| p.bound < best || p.bound.is_nan()).collect();
-    rest.sort_unstable_by(|x, y| x.bound.total_cmp(&y.bound));
-    for piece in rest {
-        if piece.bound >= best {
-            break;
+    let mut best = nearest_within(map, p, q, f64::INFINITY).map_or(f64::INFINITY, |(_, d)| d);
+    let mut last: Option<(Cell, f64)> = None;
+    pieces.for_each(|p, q, h| {
+        let m = (p + q) * 0.5;
+        let Some(c) = anchor_cell(map, m) else {
+            return;
+        };
+        let d = match last {
+            Some((lc, d)) if lc == c => d,
+            _ => {
+                let Some(sq) = map.obstacle_distance_sq(c) else {
+                    return;
+                };
+                let d = (sq as f64).sqrt();
+                last = Some((c, d));
+                d
+            }
+        };
+        // Is max(d − r, 0) − h < best (with a margin for rounding)? With t = best + h:
+        // always when t > d, never when t ≤ 0, else exactly when r > d − t.
+        let t = best + h + EPS;
+        let visit = if t > d {
+            true
+        } else if t <= 0.0 {
+            false
+        } else {
+            let r2 = (m - cell_point(c)).length_squared();
+            r2 > (d - t) * (d - t)
+        };
+        if visit && let Some((_, dist)) = nearest_within(map, p, q, best) {
+            best = dist;
         }
-        if let Some((_, d)) = nearest_within(map, piece.a, piece.b, best) {
-            best = d;
-        }
-    }
+    });
     best
 }
 
@@ -261,13 +318,7 @@ pub fn polyline_clearance_cells(map: &CostMap, points: &[Vec2]) -> f64 {
     match points {
         [] => f64::INFINITY,
         [p] => clearance_cells(map, *p),
-        _ => {
-            let mut pieces = Vec::with_capacity(points.len());
-            for w in points.windows(2) {
-                push_pieces(map, w[0], w[1], &mut pieces);
-            }
-            min_over_pieces(map, pieces)
-        }
+        _ => min_over_pieces(map, Pieces::Polyline(points)),
     }
 }
 
@@ -279,8 +330,7 @@ pub fn min_clearance_of_points_cells(map: &CostMap, points: &[Vec2]) -> f64 {
     if !map.has_obstacles() {
         return f64::INFINITY;
     }
-    let pieces = points.iter().map(|&p| Piece { bound: clearance_bounds_cells(map, p).0, a: p, b: p }).collect();
-    min_over_pieces(map, pieces)
+    min_over_pieces(map, Pieces::Points(points))
 }
 
 /// Calls `f` for every cell whose centre may lie within `radius` of the segment `a → b`
@@ -398,6 +448,79 @@ mod tests {
 
     fn map(picture: &str) -> CostMap {
         CostMap::uniform(&OccupancyGrid::from_picture(picture).unwrap())
+    }
+
+    /// The branch and bound as first written: every piece with its bound in a list, visited
+    /// from the lowest bound up (the oracle of the two-pass version).
+    fn min_over_sorted_pieces(map: &CostMap, pieces: Pieces<'_>) -> f64 {
+        let mut list: Vec<(f64, Vec2, Vec2)> = Vec::new();
+        pieces.for_each(|p, q, _| {
+            let bound = clearance_bounds_cells(map, (p + q) * 0.5).0 - 0.5 * (q - p).length();
+            list.push((bound, p, q));
+        });
+        let Some(&(first, a, b)) = list.iter().min_by(|x, y| x.0.total_cmp(&y.0)) else {
+            return f64::INFINITY;
+        };
+        let mut best = f64::INFINITY;
+        if first >= best {
+            return best;
+        }
+        if let Some((_, d)) = nearest_within(map, a, b, best) {
+            best = d;
+        }
+        let mut rest: Vec<_> = list.into_iter().filter(|p| p.0 < best || p.0.is_nan()).collect();
+        rest.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+        for (bound, a, b) in rest {
+            if bound >= best {
+                break;
+            }
+            if let Some((_, d)) = nearest_within(map, a, b, best) {
+                best = d;
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn two_pass_minimum_equals_the_sorted_branch_and_bound() {
+        // Random maps (blobs and walls), curve-like polylines (fine steps, wandering) and long
+        // segments, and point sets: the same exact minimum, bit for bit.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for round in 0..300 {
+            let (w, h) = (2 + (next() * 60.0) as u32, 2 + (next() * 60.0) as u32);
+            let density = [0.0, 0.01, 0.05, 0.3][round % 4];
+            let mut grid = OccupancyGrid::new(w, h).unwrap();
+            for y in 0..h as i32 {
+                for x in 0..w as i32 {
+                    if next() < density || (round % 5 == 0 && y == h as i32 / 2 && x > 2) {
+                        grid.set_blocked(Cell::new(x, y), true);
+                    }
+                }
+            }
+            let map = CostMap::uniform(&grid);
+            let steps = [0.05, 0.2, 0.7, 3.0][(round / 4) % 4];
+            let mut p = Vec2::new(next() * w as f64, next() * h as f64);
+            let mut heading = next() * std::f64::consts::TAU;
+            let mut pts = vec![p];
+            for _ in 0..(next() * 200.0) as usize {
+                heading += (next() - 0.5) * 0.6;
+                p += Vec2::new(heading.cos(), heading.sin()) * steps;
+                pts.push(p);
+            }
+            if round % 7 == 3 {
+                pts.push(Vec2::new(-3.0, (h + 2) as f64));
+            }
+            for pieces in [Pieces::Polyline(&pts), Pieces::Points(&pts)] {
+                let (got, want) = (min_over_pieces(&map, pieces), min_over_sorted_pieces(&map, pieces));
+                assert_eq!(got.to_bits(), want.to_bits(), "round {round}: {got} vs {want}");
+            }
+        }
     }
 
     #[test]

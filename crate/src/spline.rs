@@ -49,6 +49,8 @@ use crate::distance::{ClearanceField, min_clearance_m};
 use crate::geom::{Point, Vec2};
 use serde::{Deserialize, Serialize};
 
+mod arc;
+
 /// Why a spline could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SplineError {
@@ -346,188 +348,23 @@ impl BSpline {
         Some(v.perp_dot(a) / (speed * speed * speed))
     }
 
-    /// The polynomial of knot span `k` (`knots[k] < knots[k + 1]`) in power form, from the curve
-    /// and its derivatives at the span's ends (de Boor's algorithm in that span).
-    fn span_poly(&self, k: usize) -> SpanPoly {
-        let (p, len) = (self.degree, self.knots.len());
-        let (a, b) = (self.knots[k], self.knots[k + 1]);
-        let h = b - a;
-        let c0 = eval_in_span(p, &self.control, &self.knots, a, k);
-        let c1 = if p >= 1 { eval_in_span(p - 1, &self.d1, &self.knots[1..len - 1], a, k - 1) * h } else { Vec2::ZERO };
-        let (c2, c3) = if p >= 2 {
-            let knots = &self.knots[2..len - 2];
-            let (s0, s1) =
-                (eval_in_span(p - 2, &self.d2, knots, a, k - 2), eval_in_span(p - 2, &self.d2, knots, b, k - 2));
-            (s0 * (0.5 * h * h), (s1 - s0) * (h * h / 6.0))
-        } else {
-            (Vec2::ZERO, Vec2::ZERO)
-        };
-        SpanPoly { a, inv_h: 1.0 / h, c: [c0, c1, c2, c3] }
-    }
-
-    /// The arc-length table: (parameter, arc length) pairs, increasing, from (0, 0) to
-    /// (1, length), [`ARC_STEPS_PER_SPAN`] per knot span, with every span's polynomial.
-    fn arc_table(&self) -> ArcTable {
-        let n = self.control.len();
-        let spans = n.saturating_sub(self.degree);
-        let mut table = ArcTable {
-            us: Vec::with_capacity(spans * ARC_STEPS_PER_SPAN + 1),
-            ss: Vec::with_capacity(spans * ARC_STEPS_PER_SPAN + 1),
-            polys: Vec::with_capacity(spans),
-        };
-        table.us.push(0.0);
-        table.ss.push(0.0);
-        for k in self.degree..n {
-            let (a, b) = (self.knots[k], self.knots[k + 1]);
-            if b <= a {
-                continue;
-            }
-            let poly = self.span_poly(k);
-            table.polys.push(poly);
-            let (mut prev_u, mut prev_s) = (*table.us.last().unwrap_or(&0.0), *table.ss.last().unwrap_or(&0.0));
-            for i in 1..=ARC_STEPS_PER_SPAN {
-                let u = a + (b - a) * i as f64 / ARC_STEPS_PER_SPAN as f64;
-                prev_s += poly.speed_integral(prev_u, u);
-                prev_u = u;
-                table.us.push(u);
-                table.ss.push(prev_s);
-            }
-        }
-        table
-    }
-
     /// Total arc length of the curve.
     ///
     /// # Units
     /// Metres.
     pub fn length_m(&self) -> f64 {
-        self.arc_table().ss.last().copied().unwrap_or(0.0)
+        self.arc_table().total()
     }
 
     /// Samples at equal arc-length steps of at most `spacing_m`, from the start to the goal
     /// (both included; a single sample for a curve of zero length).
     ///
-    /// Each sample's parameter solves `s(u) = s` by Newton steps inside one interval of the
-    /// arc-length table, and the curve is evaluated from its span's power form (`c0 + c1 t + c2 t² + c3 t³`):
-    /// the same values as de Boor's algorithm up to rounding, at a fraction of its cost.
+    /// Each sample's parameter solves `s(u) = s` in its knot span (in closed form on a straight
+    /// span, by Newton steps on a bending one; see the `arc` module), and the curve is evaluated
+    /// from its span's power form (`c0 + c1 t + c2 t² + c3 t³`): the same values as de Boor's
+    /// algorithm up to rounding, at a fraction of its cost.
     pub fn sample_by_arc_length(&self, spacing_m: f64) -> Vec<Sample> {
-        let table = self.arc_table();
-        let (us, ss) = (&table.us, &table.ss);
-        let total = ss.last().copied().unwrap_or(0.0);
-        let sample = |poly: Option<&SpanPoly>, u: f64, s: f64| {
-            let (v, pos, a) = match poly {
-                Some(poly) => {
-                    let t = poly.t(u);
-                    (poly.d1(t), poly.point(t), poly.d2(t))
-                }
-                None => (self.first_derivative(u), self.point(u).to_vec2(), self.second_derivative(u)),
-            };
-            let speed = v.length();
-            let curvature_per_m = if speed < 1e-9 { None } else { Some(v.perp_dot(a) / (speed * speed * speed)) };
-            Sample {
-                u,
-                s_m: s,
-                pos: Point::new(pos.x, pos.y),
-                heading_rad: if speed > 1e-12 { v.y.atan2(v.x) } else { f64::NAN },
-                curvature_per_m,
-            }
-        };
-        if total.is_nan() || total <= 0.0 || spacing_m.is_nan() || spacing_m <= 0.0 || table.polys.is_empty() {
-            return vec![sample(table.polys.first(), 0.0, 0.0)];
-        }
-        let count = (total / spacing_m).ceil().max(1.0) as usize;
-        let mut out = Vec::with_capacity(count + 1);
-        let mut idx = 0;
-        for i in 0..=count {
-            let s = total * i as f64 / count as f64;
-            while idx + 2 < ss.len() && ss[idx + 1] < s {
-                idx += 1;
-            }
-            // Every span of positive length has its ARC_STEPS_PER_SPAN intervals, in order.
-            let poly = &table.polys[idx / ARC_STEPS_PER_SPAN];
-            let (u0, u1, s0, s1) = (us[idx], us[idx + 1], ss[idx], ss[idx + 1]);
-            let mut u = if s1 > s0 { u0 + (u1 - u0) * ((s - s0) / (s1 - s0)).clamp(0.0, 1.0) } else { u0 };
-            // Newton steps on s(u) − s = 0 within the table interval.
-            for _ in 0..3 {
-                let speed = poly.d1(poly.t(u)).length();
-                if speed < 1e-12 {
-                    break;
-                }
-                let err = s0 + poly.speed_integral(u0, u) - s;
-                let next = (u - err / speed).clamp(u0, u1);
-                // A step is a function of `u` alone: once it leaves `u` as it is, so would the
-                // remaining ones.
-                if next.to_bits() == u.to_bits() {
-                    break;
-                }
-                u = next;
-            }
-            if i == count {
-                u = 1.0;
-            }
-            out.push(sample(Some(poly), u, s));
-        }
-        out
-    }
-}
-
-/// The arc-length table of a curve (see [`BSpline::arc_table`]).
-struct ArcTable {
-    /// Parameters, increasing from 0 to 1.
-    us: Vec<f64>,
-    /// Arc length from the start at each parameter.
-    ///
-    /// # Units
-    /// Metres.
-    ss: Vec<f64>,
-    /// The polynomials of the spans of positive length, in order: interval `us[i]..us[i + 1]`
-    /// lies in span `polys[i / ARC_STEPS_PER_SPAN]`.
-    polys: Vec<SpanPoly>,
-}
-
-/// One knot span of a curve in power form: with `t = (u − a) / h` in `[0, 1]`, the point is
-/// `c0 + c1 t + c2 t² + c3 t³`. Horner's rule on it costs a few multiplications where de Boor's
-/// algorithm costs six divisions, which is what sampling a long curve spends its time on.
-#[derive(Clone, Copy, Debug)]
-struct SpanPoly {
-    /// The span's first parameter.
-    a: f64,
-    /// One over the span's parameter width.
-    inv_h: f64,
-    /// Power-form coefficients in `t`.
-    ///
-    /// # Units
-    /// Metres.
-    c: [Vec2; 4],
-}
-
-impl SpanPoly {
-    /// The local parameter of `u`.
-    fn t(&self, u: f64) -> f64 {
-        (u - self.a) * self.inv_h
-    }
-
-    fn point(&self, t: f64) -> Vec2 {
-        let c = &self.c;
-        ((c[3] * t + c[2]) * t + c[1]) * t + c[0]
-    }
-
-    /// dC/du at local parameter `t`.
-    fn d1(&self, t: f64) -> Vec2 {
-        let c = &self.c;
-        ((c[3] * (3.0 * t) + c[2] * 2.0) * t + c[1]) * self.inv_h
-    }
-
-    /// d²C/du² at local parameter `t`.
-    fn d2(&self, t: f64) -> Vec2 {
-        let c = &self.c;
-        (c[3] * (6.0 * t) + c[2] * 2.0) * (self.inv_h * self.inv_h)
-    }
-
-    /// ∫ₐᵇ |C′(u)| du by the five-point Gauss–Legendre rule.
-    fn speed_integral(&self, a: f64, b: f64) -> f64 {
-        let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
-        GL_X.iter().zip(GL_W).map(|(x, w)| w * self.d1(self.t(m + h * x)).length()).sum::<f64>() * h
+        self.samples_from_table(&self.arc_table(), spacing_m)
     }
 }
 
@@ -902,8 +739,12 @@ mod tests {
         assert!(tight.spline.control_points().len() > 3);
     }
 
-    /// Arc-length sampling as first written: every evaluation by binary search over the knots,
-    /// three Newton steps always (the reference for the power form and the early stop).
+    /// Arc-length sampling as first written (every evaluation by binary search over the knots,
+    /// the table of [`ARC_STEPS_PER_SPAN`] sub-intervals per span) but with its Newton steps run
+    /// to convergence: the exact definition of the samples, the reference for the closed form on
+    /// straight spans, the Hermite guess and the short integrals. (Its three fixed Newton steps,
+    /// as first written and as on main until the closed form, stopped short of the root by up to
+    /// 1e-5 m of arc where the speed varies fast inside a table interval.)
     fn samples_reference(c: &BSpline, spacing_m: f64) -> Vec<Sample> {
         let integral = |a: f64, b: f64| {
             let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
@@ -946,12 +787,26 @@ mod tests {
                 }
                 let (u0, u1, s0, s1) = (us[idx], us[idx + 1], ss[idx], ss[idx + 1]);
                 let mut u = if s1 > s0 { u0 + (u1 - u0) * ((s - s0) / (s1 - s0)).clamp(0.0, 1.0) } else { u0 };
-                for _ in 0..3 {
-                    let speed = c.first_derivative(u).length();
-                    if speed < 1e-12 {
+                // Newton steps to convergence, bisection where a step would leave the bracket.
+                let (mut lo, mut hi) = (u0, u1);
+                for _ in 0..200 {
+                    let f = s0 + integral(u0, u) - s;
+                    if f == 0.0 || s1 <= s0 {
                         break;
                     }
-                    u = (u - (s0 + integral(u0, u) - s) / speed).clamp(u0, u1);
+                    if f < 0.0 {
+                        lo = u;
+                    } else {
+                        hi = u;
+                    }
+                    let speed = c.first_derivative(u).length();
+                    let newton = u - f / speed;
+                    let next = if speed > 1e-12 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+                    let done = (next - u).abs() <= 1e-16 || hi - lo <= 1e-16;
+                    u = next;
+                    if done {
+                        break;
+                    }
                 }
                 sample(if i == count { 1.0 } else { u }, s)
             })
@@ -998,6 +853,66 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The largest differences between the samples and the reference's: parameter, arc length
+    /// (relative), position, heading, curvature (relative); the counts must agree.
+    fn deviation(got: &[Sample], want: &[Sample]) -> [f64; 5] {
+        assert_eq!(got.len(), want.len());
+        let mut worst = [0.0f64; 5];
+        for (g, w) in got.iter().zip(want) {
+            let dh = (g.heading_rad - w.heading_rad).rem_euclid(std::f64::consts::TAU);
+            let dk = match (g.curvature_per_m, w.curvature_per_m) {
+                (Some(a), Some(b)) => (a - b).abs() / b.abs().max(1.0),
+                (a, b) => {
+                    assert_eq!(a.is_some(), b.is_some());
+                    0.0
+                }
+            };
+            let d = [
+                (g.u - w.u).abs(),
+                (g.s_m - w.s_m).abs() / w.s_m.max(1.0),
+                g.pos.distance(w.pos),
+                if w.heading_rad.is_nan() { 0.0 } else { dh.min(std::f64::consts::TAU - dh) },
+                dk,
+            ];
+            for (a, b) in worst.iter_mut().zip(d) {
+                *a = a.max(b);
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn corner_curves_sample_like_the_reference_to_rounding() {
+        // Corner-mode polygons (straight legs with transitions, tightened at random levels, some
+        // corners sharp) far from the origin, as on a big map: the closed form on the straight
+        // spans and the Newton steps on the bending ones agree with the reference to rounding.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = [0.0f64; 5];
+        for round in 0..40 {
+            let n = 2 + (next() * 25.0) as usize;
+            let origin = Point::new(next() * 200.0, next() * 200.0);
+            let wp: Vec<Point> = (0..n).map(|_| origin + Vec2::new(next() * 5.0, next() * 5.0)).collect();
+            let level: Vec<u32> = (0..n).map(|_| if next() < 0.3 { (next() * 10.0) as u32 } else { 0 }).collect();
+            let cfg = SplineConfig { max_transition_m: (round % 3 == 0).then_some(0.3), ..SplineConfig::default() };
+            let (ctrl, _) = control_polygon(&wp, &level, &cfg);
+            let c = BSpline::clamped_uniform(&ctrl).unwrap();
+            let spacing = 0.005 + next() * 0.05;
+            let d = deviation(&c.sample_by_arc_length(spacing), &samples_reference(&c, spacing));
+            for (a, b) in worst.iter_mut().zip(d) {
+                *a = a.max(b);
+            }
+        }
+        eprintln!("worst deviations (u, s rel, pos m, heading rad, κ rel): {worst:?}");
+        assert!(worst[0] <= 1e-11 && worst[1] <= 1e-13 && worst[2] <= 1e-11, "{worst:?}");
+        assert!(worst[3] <= 1e-9 && worst[4] <= 1e-8, "{worst:?}");
     }
 
     #[test]

@@ -1,0 +1,367 @@
+//! Arc length of a [`BSpline`]: a table per knot span, and samples at equal arc-length steps.
+//!
+//! Every knot span of positive width is turned into its power form ([`SpanPoly`]) once. A span
+//! whose derivative keeps one direction and never reverses (a straight leg of the corner mode,
+//! whatever the spacing of its control points) has the arc length `g(t)` of its cubic along that
+//! direction in closed form, and a sample's parameter is the root of that cubic. Any other span
+//! keeps a table of [`ARC_STEPS_PER_SPAN`] sub-intervals integrated by the five-point
+//! Gauss–Legendre rule, and a sample's parameter solves `s(u) = s` by Newton steps from a cubic
+//! Hermite guess (the table holds the speed at its nodes), the steps after the first integrating
+//! only the short stretch they move.
+
+use super::{ARC_STEPS_PER_SPAN, BSpline, GL_W, GL_X, Sample, eval_in_span};
+use crate::geom::{Point, Vec2};
+
+/// Three-point Gauss–Legendre rule on [-1, 1] (exact for degree 5): for the short stretches a
+/// Newton step moves, where it is exact to rounding.
+const GL3_X: [f64; 3] = [0.0, -0.774_596_669_241_483_4, 0.774_596_669_241_483_4];
+const GL3_W: [f64; 3] = [0.888_888_888_888_888_9, 0.555_555_555_555_555_6, 0.555_555_555_555_555_6];
+
+/// Relative size of the component of a span's coefficients across its chord below which the
+/// span counts as straight: the arc length then differs from the chord's by the square of it.
+const STRAIGHT_TOL: f64 = 1e-9;
+
+/// One knot span of a curve in power form: with `t = (u − a) / h` in `[0, 1]`, the point is
+/// `c0 + c1 t + c2 t² + c3 t³`. Horner's rule on it costs a few multiplications where de Boor's
+/// algorithm costs six divisions, which is what sampling a long curve spends its time on.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct SpanPoly {
+    /// The span's first parameter.
+    a: f64,
+    /// One over the span's parameter width.
+    inv_h: f64,
+    /// Power-form coefficients in `t`.
+    ///
+    /// # Units
+    /// Metres.
+    c: [Vec2; 4],
+}
+
+impl SpanPoly {
+    /// The local parameter of `u`.
+    fn t(&self, u: f64) -> f64 {
+        (u - self.a) * self.inv_h
+    }
+
+    fn point(&self, t: f64) -> Vec2 {
+        let c = &self.c;
+        ((c[3] * t + c[2]) * t + c[1]) * t + c[0]
+    }
+
+    /// dC/du at local parameter `t`.
+    fn d1(&self, t: f64) -> Vec2 {
+        let c = &self.c;
+        ((c[3] * (3.0 * t) + c[2] * 2.0) * t + c[1]) * self.inv_h
+    }
+
+    /// d²C/du² at local parameter `t`.
+    fn d2(&self, t: f64) -> Vec2 {
+        let c = &self.c;
+        (c[3] * (6.0 * t) + c[2] * 2.0) * (self.inv_h * self.inv_h)
+    }
+
+    /// |dC/du| at `u`.
+    fn speed(&self, u: f64) -> f64 {
+        self.d1(self.t(u)).length()
+    }
+
+    /// ∫ₐᵇ |C′(u)| du by the five-point Gauss–Legendre rule.
+    fn speed_integral(&self, a: f64, b: f64) -> f64 {
+        let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+        GL_X.iter().zip(GL_W).map(|(x, w)| w * self.speed(m + h * x)).sum::<f64>() * h
+    }
+
+    /// ∫ₐᵇ |C′(u)| du by the three-point rule, for stretches far shorter than the span.
+    fn short_speed_integral(&self, a: f64, b: f64) -> f64 {
+        let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+        GL3_X.iter().zip(GL3_W).map(|(x, w)| w * self.speed(m + h * x)).sum::<f64>() * h
+    }
+
+    /// The span as a straight run, when it is one: `C(t) = c0 + e·g(t)` with `e` a unit vector and
+    /// `g(t) = g1 t + g2 t² + g3 t³` non-decreasing on `[0, 1]`, so that its arc length from the
+    /// span's start is `g(t)`. `None` for a span that bends or turns back.
+    fn as_line(&self) -> Option<Line> {
+        let c = &self.c;
+        let chord = c[1] + c[2] + c[3];
+        let len = chord.length();
+        let scale = c[1].length().max(c[2].length()).max(c[3].length());
+        if !(len > 0.0 && len.is_finite()) {
+            return None;
+        }
+        let e = chord / len;
+        if [c[1], c[2], c[3]].iter().any(|v| e.perp_dot(*v).abs() > STRAIGHT_TOL * scale) {
+            return None;
+        }
+        let g = [e.dot(c[1]), e.dot(c[2]), e.dot(c[3])];
+        // g'(t) = g1 + 2 g2 t + 3 g3 t² must not go below 0 (beyond rounding) on [0, 1].
+        let slope = |t: f64| g[0] + (2.0 * g[1] + 3.0 * g[2] * t) * t;
+        let mut lowest = slope(0.0).min(slope(1.0));
+        if g[2] != 0.0 {
+            let t = -g[1] / (3.0 * g[2]);
+            if t > 0.0 && t < 1.0 {
+                lowest = lowest.min(slope(t));
+            }
+        }
+        (lowest >= -STRAIGHT_TOL * scale).then_some(Line { g, len })
+    }
+}
+
+/// A straight span's arc length along its direction (see [`SpanPoly::as_line`]).
+#[derive(Clone, Copy, Debug)]
+struct Line {
+    /// Coefficients of `g(t) = g1 t + g2 t² + g3 t³`.
+    ///
+    /// # Units
+    /// Metres.
+    g: [f64; 3],
+    /// `g(1)`, the span's length.
+    ///
+    /// # Units
+    /// Metres.
+    len: f64,
+}
+
+impl Line {
+    /// The `t ∈ [0, 1]` with `g(t) = target`: Newton steps on the cubic, kept inside a bracket
+    /// that bisection shrinks where a step would leave it (near a stop, where `g′` vanishes).
+    fn solve(&self, target: f64) -> f64 {
+        let [g1, g2, g3] = self.g;
+        if !(self.len > 0.0) || target <= 0.0 {
+            return 0.0;
+        }
+        if target >= self.len {
+            return 1.0;
+        }
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        let mut t = target / self.len;
+        for _ in 0..100 {
+            let f = ((g3 * t + g2) * t + g1) * t - target;
+            if f == 0.0 {
+                return t;
+            }
+            if f < 0.0 {
+                lo = t;
+            } else {
+                hi = t;
+            }
+            let slope = (3.0 * g3 * t + 2.0 * g2) * t + g1;
+            let newton = t - f / slope;
+            let next = if slope > 0.0 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            // Below a few ulps of [0, 1] a further step changes nothing that rounding would not.
+            if (next - t).abs() <= 4.0 * f64::EPSILON || hi - lo <= 4.0 * f64::EPSILON {
+                return next;
+            }
+            t = next;
+        }
+        t
+    }
+}
+
+/// How the arc length grows over one span.
+#[derive(Clone, Copy, Debug)]
+enum Shape {
+    /// A straight span: closed form.
+    Line(Line),
+    /// A bending span: its table starts at node `first` of [`ArcTable`]'s nodes.
+    Curve { first: usize },
+}
+
+/// One knot span of positive width with its arc length.
+#[derive(Clone, Copy, Debug)]
+struct ArcSpan {
+    poly: SpanPoly,
+    /// The span's parameter range.
+    u_a: f64,
+    u_b: f64,
+    /// Arc length from the curve's start at `u_a` and `u_b`.
+    ///
+    /// # Units
+    /// Metres.
+    s_a: f64,
+    s_b: f64,
+    shape: Shape,
+}
+
+/// The arc-length table of a curve (see [`BSpline::arc_table`]).
+pub(super) struct ArcTable {
+    /// The spans of positive width, in order.
+    spans: Vec<ArcSpan>,
+    /// For each bending span, [`ARC_STEPS_PER_SPAN`] + 1 nodes `(u, s, speed)`: equally spaced
+    /// parameters, the arc length there, and `|dC/du|` there.
+    nodes: Vec<(f64, f64, f64)>,
+}
+
+impl ArcTable {
+    /// The curve's total length.
+    ///
+    /// # Units
+    /// Metres.
+    pub(super) fn total(&self) -> f64 {
+        self.spans.last().map_or(0.0, |s| s.s_b)
+    }
+
+    /// The parameter of arc length `s` (`s_a ≤ s ≤ s_b`) in `span`.
+    fn invert(&self, span: &ArcSpan, s: f64) -> f64 {
+        match span.shape {
+            Shape::Line(line) => {
+                let t = line.solve(s - span.s_a);
+                span.u_a + (span.u_b - span.u_a) * t
+            }
+            Shape::Curve { first } => {
+                let nodes = &self.nodes[first..=first + ARC_STEPS_PER_SPAN];
+                // The first interval whose end reaches s (as the table walk of the samples does).
+                let j = nodes[1..].partition_point(|n| n.1 < s).min(ARC_STEPS_PER_SPAN - 1);
+                let ((u0, s0, v0), (u1, s1, v1)) = (nodes[j], nodes[j + 1]);
+                invert_in_interval(&span.poly, (u0, s0, v0), (u1, s1, v1), s)
+            }
+        }
+    }
+}
+
+/// The `u ∈ [u0, u1]` with `s(u) = s` inside one table interval of a bending span.
+fn invert_in_interval(poly: &SpanPoly, n0: (f64, f64, f64), n1: (f64, f64, f64), s: f64) -> f64 {
+    let ((u0, s0, v0), (u1, s1, v1)) = (n0, n1);
+    let (du, ds) = (u1 - u0, s1 - s0);
+    if !(ds > 0.0) {
+        return u0;
+    }
+    let w = ((s - s0) / ds).clamp(0.0, 1.0);
+    let linear = u0 + du * w;
+    // Cubic Hermite in s: u(s0) = u0, u(s1) = u1, du/ds = 1/speed at both ends.
+    let mut u = if v0 > 1e-12 && v1 > 1e-12 {
+        let (w2, w3) = (w * w, w * w * w);
+        let h = (2.0 * w3 - 3.0 * w2 + 1.0) * u0
+            + (w3 - 2.0 * w2 + w) * (ds / v0)
+            + (-2.0 * w3 + 3.0 * w2) * u1
+            + (w3 - w2) * (ds / v1);
+        if h >= u0 && h <= u1 { h } else { linear }
+    } else {
+        linear
+    };
+    // Newton steps on s(u) − s = 0; `err` is kept equal to s(u) − s. Where the speed changes
+    // much inside the interval (near a cusp) the integrand is far from a low-degree polynomial:
+    // every step then integrates from the node with the table's own rule.
+    let smooth = v0.min(v1) >= 0.5 * v0.max(v1);
+    let mut err = s0 + poly.speed_integral(u0, u) - s;
+    for _ in 0..8 {
+        let speed = poly.speed(u);
+        if speed < 1e-12 {
+            break;
+        }
+        let next = (u - err / speed).clamp(u0, u1);
+        let step = next - u;
+        if step == 0.0 {
+            break;
+        }
+        // A step this small leaves an error of the order of its square: below rounding.
+        if step.abs() <= 1e-9 * du {
+            u = next;
+            break;
+        }
+        err += if smooth && step.abs() <= 1e-3 * du {
+            poly.short_speed_integral(u, next)
+        } else {
+            s0 + poly.speed_integral(u0, next) - s - err
+        };
+        u = next;
+    }
+    u
+}
+
+impl BSpline {
+    /// The polynomial of knot span `k` (`knots[k] < knots[k + 1]`) in power form, from the curve
+    /// and its derivatives at the span's ends (de Boor's algorithm in that span).
+    fn span_poly(&self, k: usize) -> SpanPoly {
+        let (p, len) = (self.degree, self.knots.len());
+        let (a, b) = (self.knots[k], self.knots[k + 1]);
+        let h = b - a;
+        let c0 = eval_in_span(p, &self.control, &self.knots, a, k);
+        let c1 = if p >= 1 { eval_in_span(p - 1, &self.d1, &self.knots[1..len - 1], a, k - 1) * h } else { Vec2::ZERO };
+        let (c2, c3) = if p >= 2 {
+            let knots = &self.knots[2..len - 2];
+            let (s0, s1) =
+                (eval_in_span(p - 2, &self.d2, knots, a, k - 2), eval_in_span(p - 2, &self.d2, knots, b, k - 2));
+            (s0 * (0.5 * h * h), (s1 - s0) * (h * h / 6.0))
+        } else {
+            (Vec2::ZERO, Vec2::ZERO)
+        };
+        SpanPoly { a, inv_h: 1.0 / h, c: [c0, c1, c2, c3] }
+    }
+
+    /// The arc-length table: every span of positive width with its arc length, straight spans in
+    /// closed form, bending ones by [`ARC_STEPS_PER_SPAN`] Gauss–Legendre sub-intervals.
+    pub(super) fn arc_table(&self) -> ArcTable {
+        let n = self.control.len();
+        let mut table = ArcTable { spans: Vec::with_capacity(n.saturating_sub(self.degree)), nodes: Vec::new() };
+        let mut s = 0.0;
+        for k in self.degree..n {
+            let (a, b) = (self.knots[k], self.knots[k + 1]);
+            if b <= a {
+                continue;
+            }
+            let poly = self.span_poly(k);
+            let s_a = s;
+            let shape = match poly.as_line() {
+                Some(line) => {
+                    s += line.len;
+                    Shape::Line(line)
+                }
+                None => {
+                    let first = table.nodes.len();
+                    table.nodes.push((a, s, poly.speed(a)));
+                    let mut prev_u = a;
+                    for i in 1..=ARC_STEPS_PER_SPAN {
+                        let u = a + (b - a) * i as f64 / ARC_STEPS_PER_SPAN as f64;
+                        s += poly.speed_integral(prev_u, u);
+                        prev_u = u;
+                        table.nodes.push((u, s, poly.speed(u)));
+                    }
+                    Shape::Curve { first }
+                }
+            };
+            table.spans.push(ArcSpan { poly, u_a: a, u_b: b, s_a, s_b: s, shape });
+        }
+        table
+    }
+
+    /// Samples at equal arc-length steps (see [`BSpline::sample_by_arc_length`]).
+    pub(super) fn samples_from_table(&self, table: &ArcTable, spacing_m: f64) -> Vec<Sample> {
+        let total = table.total();
+        let sample = |poly: Option<&SpanPoly>, u: f64, s: f64| {
+            let (v, pos, a) = match poly {
+                Some(poly) => {
+                    let t = poly.t(u);
+                    (poly.d1(t), poly.point(t), poly.d2(t))
+                }
+                None => (self.first_derivative(u), self.point(u).to_vec2(), self.second_derivative(u)),
+            };
+            let speed = v.length();
+            let curvature_per_m = if speed < 1e-9 { None } else { Some(v.perp_dot(a) / (speed * speed * speed)) };
+            Sample {
+                u,
+                s_m: s,
+                pos: Point::new(pos.x, pos.y),
+                heading_rad: if speed > 1e-12 { v.y.atan2(v.x) } else { f64::NAN },
+                curvature_per_m,
+            }
+        };
+        let first = table.spans.first().map(|s| &s.poly);
+        if total.is_nan() || total <= 0.0 || spacing_m.is_nan() || spacing_m <= 0.0 || table.spans.is_empty() {
+            return vec![sample(first, 0.0, 0.0)];
+        }
+        let count = (total / spacing_m).ceil().max(1.0) as usize;
+        let mut out = Vec::with_capacity(count + 1);
+        let mut idx = 0;
+        for i in 0..=count {
+            let s = total * i as f64 / count as f64;
+            // The first span whose end reaches s.
+            while idx + 1 < table.spans.len() && table.spans[idx].s_b < s {
+                idx += 1;
+            }
+            let span = &table.spans[idx];
+            let u = if i == count { 1.0 } else { table.invert(span, s) };
+            out.push(sample(Some(&span.poly), u, s));
+        }
+        out
+    }
+}
