@@ -116,6 +116,9 @@ proptest! {
         }
         let brute_min = pts.iter().map(|&(x, y)| brute_point(&obstacles, Vec2::new(x, y))).fold(f64::INFINITY, f64::min);
         prop_assert!((min_clearance_m(&field, world.iter().copied()) - brute_min * 0.05).abs() < 1e-9);
+        // The field's own one-pass minimum: the generic branch and bound's value, bit for bit.
+        let generic = min_clearance_m(&field as &dyn ClearanceField, world.iter().copied());
+        prop_assert_eq!(field.min_clearance_over_m(&world).to_bits(), generic.to_bits());
     }
 }
 

@@ -222,6 +222,11 @@ fn for_each_piece(points: &[Vec2], mut f: impl FnMut(Vec2, Vec2, f64)) {
         let n = ((len / PIECE_CELLS).ceil() as usize).clamp(1, 1 << 24);
         // Rounding of the endpoints below moves them by far less than this margin.
         let h = 0.5 * len / n as f64 * (1.0 + 1e-12);
+        if n == 1 {
+            // The endpoints of the loop below for i = 0, n = 1, without its divisions.
+            f(a + (b - a) * 0.0, a + (b - a) * 1.0, h);
+            continue;
+        }
         for i in 0..n {
             let (p, q) = (a + (b - a) * (i as f64 / n as f64), a + (b - a) * ((i + 1) as f64 / n as f64));
             f(p, q, h);
@@ -438,6 +443,14 @@ impl ClearanceField for ObstacleClearance<'_> {
 
     fn clearance_lower_bound_m(&self, p: Point) -> f64 {
         clearance_bounds_cells(self.map, self.frame.world_to_grid(p)).0 * self.frame.resolution_m
+    }
+
+    /// [`min_clearance_of_points_cells`] of the points in grid coordinates, in metres: the same
+    /// exact minimum as the generic branch and bound (scaling by the resolution keeps the order
+    /// of the values), in one pass over the distance transform.
+    fn min_clearance_over_m(&self, points: &[Point]) -> f64 {
+        let grid: Vec<Vec2> = points.iter().map(|&p| self.frame.world_to_grid(p)).collect();
+        min_clearance_of_points_cells(self.map, &grid) * self.frame.resolution_m
     }
 }
 

@@ -69,6 +69,16 @@ pub trait ClearanceField {
     fn clearance_lower_bound_m(&self, p: Point) -> f64 {
         self.clearance_m(p)
     }
+
+    /// [`min_clearance_m`] over `points`, for fields with a faster exact way to take a minimum
+    /// over many points (one pass over a distance transform) to override. The default is that
+    /// function.
+    ///
+    /// # Units
+    /// Metres.
+    fn min_clearance_over_m(&self, points: &[Point]) -> f64 {
+        min_clearance_m(self, points.iter().copied())
+    }
 }
 
 /// The smallest [`ClearanceField::clearance_m`] over `points` (infinity for none), asking for the
@@ -77,7 +87,7 @@ pub trait ClearanceField {
 ///
 /// # Units
 /// Metres.
-pub fn min_clearance_m(field: &dyn ClearanceField, points: impl IntoIterator<Item = Point>) -> f64 {
+pub fn min_clearance_m<F: ClearanceField + ?Sized>(field: &F, points: impl IntoIterator<Item = Point>) -> f64 {
     let bounded: Vec<(f64, Point)> = points.into_iter().map(|p| (field.clearance_lower_bound_m(p), p)).collect();
     // The point of the lowest bound first; only points whose bound is below its clearance can
     // hold a smaller one, and only they are sorted (a handful of a long curve's samples).

@@ -45,7 +45,7 @@
 //! sharp corner, velocity zero there), so a clear polyline always yields a clear curve. The final
 //! minimum clearance over the samples is reported in [`SmoothPath::min_clearance_m`].
 
-use crate::distance::{ClearanceField, min_clearance_m};
+use crate::distance::ClearanceField;
 use crate::geom::{Point, Vec2};
 use serde::{Deserialize, Serialize};
 
@@ -645,7 +645,8 @@ pub fn smooth(
             }
         }
         if !bump.contains(&true) {
-            let min_clearance_m = min_clearance_m(field, samples.iter().map(|s| s.pos));
+            let positions: Vec<Point> = samples.iter().map(|s| s.pos).collect();
+            let min_clearance_m = field.min_clearance_over_m(&positions);
             let length_m = samples.last().map_or(0.0, |s| s.s_m);
             let control_source = src.iter().map(|&i| orig[i]).collect();
             let mut tighten = vec![0u32; waypoints.len()];

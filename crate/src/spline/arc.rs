@@ -4,8 +4,8 @@
 //! whose derivative keeps one direction and never reverses (a straight leg of the corner mode,
 //! whatever the spacing of its control points) has the arc length `g(t)` of its cubic along that
 //! direction in closed form, and a sample's parameter is the root of that cubic. Any other span
-//! keeps a table of [`ARC_STEPS_PER_SPAN`] sub-intervals integrated by the five-point
-//! Gauss–Legendre rule, and a sample's parameter solves `s(u) = s` by Newton steps from a cubic
+//! keeps a table of [`ARC_STEPS_PER_SPAN`] sub-intervals (half as many where its speed varies
+//! by less than a factor of 2) integrated by the five-point Gauss–Legendre rule, and a sample's parameter solves `s(u) = s` by Newton steps from a cubic
 //! Hermite guess (the table holds the speed at its nodes), the steps after the first integrating
 //! only the short stretch they move.
 
@@ -20,6 +20,9 @@ const GL3_W: [f64; 3] = [0.888_888_888_888_888_9, 0.555_555_555_555_555_6, 0.555
 /// Relative size of the component of a span's coefficients across its chord below which the
 /// span counts as straight: the arc length then differs from the chord's by the square of it.
 const STRAIGHT_TOL: f64 = 1e-9;
+
+/// Sub-intervals of the arc-length table of a bending span whose speed varies little.
+const COARSE_STEPS: usize = 8;
 
 /// One knot span of a curve in power form: with `t = (u − a) / h` in `[0, 1]`, the point is
 /// `c0 + c1 t + c2 t² + c3 t³`. Horner's rule on it costs a few multiplications where de Boor's
@@ -122,21 +125,37 @@ struct Line {
 }
 
 impl Line {
-    /// The `t ∈ [0, 1]` with `g(t) = target`: Newton steps on the cubic, kept inside a bracket
-    /// that bisection shrinks where a step would leave it (near a stop, where `g′` vanishes).
+    /// The `t ∈ [0, 1]` with `g(t) = target`: Newton steps on the cubic from an inverse cubic
+    /// Hermite guess, kept inside a bracket that bisection shrinks where a step would leave it
+    /// (near a stop, where `g′` vanishes). Done when `g(t) − target` is down to the rounding of
+    /// its own evaluation, or when the last Newton step was so short that the error it leaves
+    /// (its square times `|g″| / 2g′`) is below an ulp of `t`.
     fn solve(&self, target: f64) -> f64 {
         let [g1, g2, g3] = self.g;
-        if !(self.len > 0.0) || target <= 0.0 {
+        let len = self.len;
+        if !(len > 0.0) || target <= 0.0 {
             return 0.0;
         }
-        if target >= self.len {
+        if target >= len {
             return 1.0;
         }
+        let slope = |t: f64| (3.0 * g3 * t + 2.0 * g2) * t + g1;
+        let (v0, v1) = (g1, slope(1.0));
+        let w = target / len;
+        // t(w) with t(0) = 0, t(1) = 1 and dt/dw = len / g′ at both ends.
+        let hermite = if v0 > 0.1 * len && v1 > 0.1 * len {
+            let (w2, w3) = (w * w, w * w * w);
+            (w3 - 2.0 * w2 + w) * (len / v0) + (-2.0 * w3 + 3.0 * w2) + (w3 - w2) * (len / v1)
+        } else {
+            w
+        };
+        let mut t = if hermite > 0.0 && hermite < 1.0 { hermite } else { w };
+        let bend = g2.abs() + 3.0 * g3.abs();
+        let tol_f = 8.0 * f64::EPSILON * (g1.abs() + g2.abs() + g3.abs() + target);
         let (mut lo, mut hi) = (0.0f64, 1.0f64);
-        let mut t = target / self.len;
         for _ in 0..100 {
             let f = ((g3 * t + g2) * t + g1) * t - target;
-            if f == 0.0 {
+            if f.abs() <= tol_f {
                 return t;
             }
             if f < 0.0 {
@@ -144,14 +163,20 @@ impl Line {
             } else {
                 hi = t;
             }
-            let slope = (3.0 * g3 * t + 2.0 * g2) * t + g1;
-            let newton = t - f / slope;
-            let next = if slope > 0.0 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
-            // Below a few ulps of [0, 1] a further step changes nothing that rounding would not.
-            if (next - t).abs() <= 4.0 * f64::EPSILON || hi - lo <= 4.0 * f64::EPSILON {
-                return next;
+            let d = slope(t);
+            let newton = t - f / d;
+            if d > 0.0 && newton > lo && newton < hi {
+                let step = newton - t;
+                if step * step * bend <= 1e-17 * d {
+                    return newton;
+                }
+                t = newton;
+            } else {
+                t = 0.5 * (lo + hi);
+                if hi - lo <= 4.0 * f64::EPSILON {
+                    return t;
+                }
             }
-            t = next;
         }
         t
     }
@@ -162,8 +187,9 @@ impl Line {
 enum Shape {
     /// A straight span: closed form.
     Line(Line),
-    /// A bending span: its table starts at node `first` of [`ArcTable`]'s nodes.
-    Curve { first: usize },
+    /// A bending span: its table of `steps` sub-intervals starts at node `first` of
+    /// [`ArcTable`]'s nodes.
+    Curve { first: usize, steps: usize },
 }
 
 /// One knot span of positive width with its arc length.
@@ -186,7 +212,7 @@ struct ArcSpan {
 pub(super) struct ArcTable {
     /// The spans of positive width, in order.
     spans: Vec<ArcSpan>,
-    /// For each bending span, [`ARC_STEPS_PER_SPAN`] + 1 nodes `(u, s, speed)`: equally spaced
+    /// For each bending span, its steps + 1 nodes `(u, s, speed)`: equally spaced
     /// parameters, the arc length there, and `|dC/du|` there.
     nodes: Vec<(f64, f64, f64)>,
 }
@@ -207,10 +233,10 @@ impl ArcTable {
                 let t = line.solve(s - span.s_a);
                 span.u_a + (span.u_b - span.u_a) * t
             }
-            Shape::Curve { first } => {
-                let nodes = &self.nodes[first..=first + ARC_STEPS_PER_SPAN];
+            Shape::Curve { first, steps } => {
+                let nodes = &self.nodes[first..=first + steps];
                 // The first interval whose end reaches s (as the table walk of the samples does).
-                let j = nodes[1..].partition_point(|n| n.1 < s).min(ARC_STEPS_PER_SPAN - 1);
+                let j = nodes[1..].partition_point(|n| n.1 < s).min(steps - 1);
                 let ((u0, s0, v0), (u1, s1, v1)) = (nodes[j], nodes[j + 1]);
                 invert_in_interval(&span.poly, (u0, s0, v0), (u1, s1, v1), s)
             }
@@ -275,6 +301,16 @@ impl BSpline {
         let (p, len) = (self.degree, self.knots.len());
         let (a, b) = (self.knots[k], self.knots[k + 1]);
         let h = b - a;
+        // A cubic span whose six knots are all interior ones is the uniform matrix form (Eq. 5)
+        // whatever the knot width: its coefficients without de Boor's divisions.
+        if p == 3 && k >= p + 2 && k + 3 <= self.control.len() {
+            let q = &self.control[k - 3..=k];
+            let c0 = (q[0] + q[1] * 4.0 + q[2]) * (1.0 / 6.0);
+            let c1 = (q[2] - q[0]) * 0.5;
+            let c2 = (q[0] - q[1] * 2.0 + q[2]) * 0.5;
+            let c3 = (q[3] - q[0] + (q[1] - q[2]) * 3.0) * (1.0 / 6.0);
+            return SpanPoly { a, inv_h: 1.0 / h, c: [c0, c1, c2, c3] };
+        }
         let c0 = eval_in_span(p, &self.control, &self.knots, a, k);
         let c1 = if p >= 1 { eval_in_span(p - 1, &self.d1, &self.knots[1..len - 1], a, k - 1) * h } else { Vec2::ZERO };
         let (c2, c3) = if p >= 2 {
@@ -289,7 +325,8 @@ impl BSpline {
     }
 
     /// The arc-length table: every span of positive width with its arc length, straight spans in
-    /// closed form, bending ones by [`ARC_STEPS_PER_SPAN`] Gauss–Legendre sub-intervals.
+    /// closed form, bending ones by [`ARC_STEPS_PER_SPAN`] (or [`COARSE_STEPS`]) Gauss–Legendre
+    /// sub-intervals.
     pub(super) fn arc_table(&self) -> ArcTable {
         let n = self.control.len();
         let mut table = ArcTable { spans: Vec::with_capacity(n.saturating_sub(self.degree)), nodes: Vec::new() };
@@ -307,16 +344,25 @@ impl BSpline {
                     Shape::Line(line)
                 }
                 None => {
+                    // Half the sub-intervals where the speed stays within a factor of 2 over the
+                    // span (at the nodes of the coarse table): the five-point rule is then exact
+                    // to rounding on an eighth of the span. Elsewhere (near a cusp) all of them.
+                    let coarse: Vec<f64> = (0..=COARSE_STEPS)
+                        .map(|i| poly.speed(a + (b - a) * i as f64 / COARSE_STEPS as f64))
+                        .collect();
+                    let (lo, hi) = coarse.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &v| (l.min(v), h.max(v)));
+                    let steps = if lo >= 0.5 * hi { COARSE_STEPS } else { ARC_STEPS_PER_SPAN };
                     let first = table.nodes.len();
-                    table.nodes.push((a, s, poly.speed(a)));
+                    table.nodes.push((a, s, coarse[0]));
                     let mut prev_u = a;
-                    for i in 1..=ARC_STEPS_PER_SPAN {
-                        let u = a + (b - a) * i as f64 / ARC_STEPS_PER_SPAN as f64;
+                    for i in 1..=steps {
+                        let u = a + (b - a) * i as f64 / steps as f64;
                         s += poly.speed_integral(prev_u, u);
                         prev_u = u;
-                        table.nodes.push((u, s, poly.speed(u)));
+                        let v = if steps == COARSE_STEPS { coarse[i] } else { poly.speed(u) };
+                        table.nodes.push((u, s, v));
                     }
-                    Shape::Curve { first }
+                    Shape::Curve { first, steps }
                 }
             };
             table.spans.push(ArcSpan { poly, u_a: a, u_b: b, s_a, s_b: s, shape });
