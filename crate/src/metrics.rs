@@ -108,31 +108,11 @@ pub fn turning_angles(points: &[Vec2]) -> Vec<f64> {
             continue;
         }
         if i > 0 {
-            out.push(prev.map_or(0.0, |p| angle_between(p, d)));
+            out.push(prev.map_or(0.0, |p| p.angle_to(d).abs()));
         }
         prev = Some(d);
     }
     out
-}
-
-/// The unsigned angle between two non-zero vectors, in `[0, π]`: `atan2(|a × b|, a · b)`,
-/// which unlike `acos` of the normalised dot product keeps its precision for small angles (an
-/// `acos` of a value within an ulp of 1 is 0 or 1.5e-8, not the angle). Below 1/32 the series of
-/// `atan` (to `x¹¹`, error below `x¹³/13`, under an ulp) replaces the library call, which is
-/// what almost every vertex of a finely sampled curve needs.
-///
-/// # Units
-/// Radians.
-fn angle_between(a: Vec2, b: Vec2) -> f64 {
-    let (cross, dot) = (a.perp_dot(b).abs(), a.dot(b));
-    if dot > 0.0 && cross <= dot * (1.0 / 32.0) {
-        let x = cross / dot;
-        let x2 = x * x;
-        let series = 1.0 + x2 * (-1.0 / 3.0 + x2 * (1.0 / 5.0 + x2 * (-1.0 / 7.0 + x2 * (1.0 / 9.0 - x2 / 11.0))));
-        x * series
-    } else {
-        cross.atan2(dot)
-    }
 }
 
 /// Measures a polyline given in continuous grid coordinates on a cost map (whose obstacle cells
@@ -315,39 +295,6 @@ mod tests {
     use super::*;
     use crate::grid::OccupancyGrid;
     use std::f64::consts::{FRAC_PI_4, PI};
-
-    #[test]
-    fn turning_angles_equal_the_acos_definition() {
-        // The heading change as first measured (glam's `angle_to`, an acos): the same angles,
-        // to the acos' own precision near 0 and π (about 1.5e-8 rad), and to rounding elsewhere.
-        let mut state = 0x5851_f42d_4c95_7f2du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
-        for round in 0..2000 {
-            let scale = [1e-3, 1.0, 1e3][round % 3];
-            let a = Vec2::new(next() - 0.5, next() - 0.5) * scale;
-            // Small turns (the series), large ones and near-reversals.
-            let turn = match round % 4 {
-                0 => (next() - 0.5) * 0.1,
-                1 => (next() - 0.5) * 1e-6,
-                2 => PI - next() * 1e-3,
-                _ => (next() - 0.5) * std::f64::consts::TAU,
-            };
-            let b = Vec2::from_angle(turn).rotate(a) * (0.1 + next());
-            let (got, old) = (angle_between(a, b), a.angle_to(b).abs());
-            assert!((got - old).abs() <= 2e-8, "round {round}: {got} vs {old}");
-            assert!((got - turn.abs()).abs() <= 1e-12 * turn.abs().max(1.0) + 1e-15, "round {round}: {got} vs {turn}");
-        }
-        let pts: Vec<Vec2> = (0..50).map(|i| Vec2::new(i as f64 * 0.3, (i as f64 * 0.7).sin())).collect();
-        let old: Vec<f64> = pts.windows(3).map(|w| (w[1] - w[0]).angle_to(w[2] - w[1]).abs()).collect();
-        for (g, o) in turning_angles(&pts).iter().zip(&old) {
-            assert!((g - o).abs() <= 2e-8);
-        }
-    }
 
     #[test]
     fn degenerate_polylines() {

@@ -303,6 +303,20 @@ impl BSpline {
         (p + count).saturating_sub(1).clamp(p, n - 1)
     }
 
+    /// [`BSpline::span`] of `u` for a `u` at or after the start of span `from` (a walk forward
+    /// over the knots, for parameters visited in increasing order; a search otherwise).
+    fn span_after(&self, from: usize, u: f64) -> usize {
+        let (p, n) = (self.degree, self.control.len());
+        if from < p || from > n - 1 || self.knots[from] > u {
+            return self.span(u);
+        }
+        let mut k = from;
+        while k + 1 < n && self.knots[k + 1] <= u {
+            k += 1;
+        }
+        k
+    }
+
     /// The point at parameter `u ∈ [0, 1]`.
     ///
     /// # Units
@@ -615,24 +629,18 @@ pub fn smooth(
                 cfg.mode == SplineMode::Corners
                     && *straight[k].get_or_insert_with(|| span_is_straight(&ctrl, k, spline.degree()))
             };
+            // The samples' parameters increase: their spans are found by walking forward.
+            let mut k = spline.degree();
             for s in &samples {
-                // A sample on a straight leg counts for nothing whatever its clearance (below), so
-                // where the O(1) bound leaves its clearance in doubt the span is looked at first:
-                // a far cheaper question than the exact query.
-                if cfg.mode == SplineMode::Corners
-                    && field.clearance_lower_bound_m(s.pos) < required_clearance_m - 1e-9
-                    && on_straight_leg(spline.span(s.u))
-                {
+                k = spline.span_after(k, s.u);
+                // A sample on a straight leg counts for nothing whatever its clearance: it lies
+                // on the pruned polyline itself, which no transition changes. Only the others
+                // are measured, exactly only where it matters: below the required clearance.
+                if on_straight_leg(k) {
                     continue;
                 }
-                // Exact only where it matters: below the required clearance.
                 let c = field.clearance_and_gradient_below(s.pos, required_clearance_m).0;
                 if c >= required_clearance_m - 1e-9 {
-                    continue;
-                }
-                let k = spline.span(s.u);
-                if on_straight_leg(k) {
-                    // On a straight leg: the pruned polyline itself, which no transition changes.
                     continue;
                 }
                 let near = (k.saturating_sub(spline.degree())..=k)
@@ -914,6 +922,19 @@ mod tests {
         eprintln!("worst deviations (u, s rel, pos m, heading rad, κ rel): {worst:?}");
         assert!(worst[0] <= 1e-11 && worst[1] <= 1e-13 && worst[2] <= 1e-11, "{worst:?}");
         assert!(worst[3] <= 1e-9 && worst[4] <= 1e-8, "{worst:?}");
+    }
+
+    #[test]
+    fn the_forward_span_walk_equals_the_search() {
+        let pts: Vec<Point> = (0..12).map(|i| Point::new(i as f64, (i % 3) as f64)).collect();
+        for c in [BSpline::clamped_uniform(&pts).unwrap(), BSpline::clamped_uniform(&pts[..3]).unwrap()] {
+            let us: Vec<f64> = (0..=1000).map(|i| i as f64 / 1000.0).chain(c.knots().iter().copied()).collect();
+            let mut k = c.degree();
+            for &u in &us {
+                k = c.span_after(k, u);
+                assert_eq!(k, c.span(u), "u {u}");
+            }
+        }
     }
 
     #[test]

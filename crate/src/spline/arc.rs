@@ -15,7 +15,7 @@ use crate::geom::{Point, Vec2};
 /// Three-point Gauss–Legendre rule on [-1, 1] (exact for degree 5): for the short stretches a
 /// Newton step moves, where it is exact to rounding.
 const GL3_X: [f64; 3] = [0.0, -0.774_596_669_241_483_4, 0.774_596_669_241_483_4];
-const GL3_W: [f64; 3] = [0.888_888_888_888_888_9, 0.555_555_555_555_555_6, 0.555_555_555_555_555_6];
+const GL3_W: [f64; 3] = [8.0 / 9.0, 5.0 / 9.0, 5.0 / 9.0];
 
 /// Relative size of the component of a span's coefficients across its chord below which the
 /// span counts as straight: the arc length then differs from the chord's by the square of it.
@@ -133,7 +133,7 @@ impl Line {
     fn solve(&self, target: f64) -> f64 {
         let [g1, g2, g3] = self.g;
         let len = self.len;
-        if !(len > 0.0) || target <= 0.0 {
+        if len.is_nan() || len <= 0.0 || target <= 0.0 {
             return 0.0;
         }
         if target >= len {
@@ -248,7 +248,7 @@ impl ArcTable {
 fn invert_in_interval(poly: &SpanPoly, n0: (f64, f64, f64), n1: (f64, f64, f64), s: f64) -> f64 {
     let ((u0, s0, v0), (u1, s1, v1)) = (n0, n1);
     let (du, ds) = (u1 - u0, s1 - s0);
-    if !(ds > 0.0) {
+    if ds.is_nan() || ds <= 0.0 {
         return u0;
     }
     let w = ((s - s0) / ds).clamp(0.0, 1.0);
@@ -347,9 +347,8 @@ impl BSpline {
                     // Half the sub-intervals where the speed stays within a factor of 2 over the
                     // span (at the nodes of the coarse table): the five-point rule is then exact
                     // to rounding on an eighth of the span. Elsewhere (near a cusp) all of them.
-                    let coarse: Vec<f64> = (0..=COARSE_STEPS)
-                        .map(|i| poly.speed(a + (b - a) * i as f64 / COARSE_STEPS as f64))
-                        .collect();
+                    let coarse: Vec<f64> =
+                        (0..=COARSE_STEPS).map(|i| poly.speed(a + (b - a) * i as f64 / COARSE_STEPS as f64)).collect();
                     let (lo, hi) = coarse.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &v| (l.min(v), h.max(v)));
                     let steps = if lo >= 0.5 * hi { COARSE_STEPS } else { ARC_STEPS_PER_SPAN };
                     let first = table.nodes.len();
@@ -359,7 +358,8 @@ impl BSpline {
                         let u = a + (b - a) * i as f64 / steps as f64;
                         s += poly.speed_integral(prev_u, u);
                         prev_u = u;
-                        let v = if steps == COARSE_STEPS { coarse[i] } else { poly.speed(u) };
+                        let v =
+                            coarse.get(i).filter(|_| steps == COARSE_STEPS).copied().unwrap_or_else(|| poly.speed(u));
                         table.nodes.push((u, s, v));
                     }
                     Shape::Curve { first, steps }
