@@ -42,6 +42,9 @@ pub const PIECE_CELLS: f64 = 0.5;
 /// `f64` geometry; this only keeps a candidate on the edge from being skipped).
 const EPS: f64 = 1e-9;
 
+/// One piece in this many is looked at for the seed of the branch and bound.
+const SEED_STRIDE: usize = 4;
+
 /// Centre of a cell in continuous grid coordinates (columns, rows from the top; cell `(x, y)`
 /// covers `[x, x+1) × [y, y+1)`, as in [`GridFrame::world_to_grid`]).
 pub fn cell_point(c: Cell) -> Vec2 {
@@ -247,15 +250,23 @@ fn anchor_cell(map: &CostMap, p: Vec2) -> Option<Cell> {
 /// The smallest exact clearance over the pieces of a polyline (points when `h` is 0): a branch
 /// and bound in two passes and no sort.
 ///
-/// The first pass finds the piece in the cell nearest to an obstacle (no square root: the
-/// squared distances are integers) and measures it exactly: a value close to the minimum. The
+/// The first pass finds, among every [`SEED_STRIDE`]-th piece, the one in the cell nearest to an
+/// obstacle (no square root: the squared distances are integers) and measures it exactly: a
+/// value close to the minimum. The
 /// second visits every piece in order and measures only those whose O(1) lower bound
 /// `D(c) − |m − centre(c)| − h` is below the best value so far, comparing squares (and the
 /// square root of `D(c)²` only when the cell changes). Bounds are lower bounds and the exact
 /// queries exact, so the result is the exact minimum whatever the order of the visits.
 fn min_over_pieces(map: &CostMap, pieces: Pieces<'_>) -> f64 {
     let mut seed: Option<(u32, Vec2, Vec2)> = None;
+    let mut count = 0usize;
     pieces.for_each(|p, q, _| {
+        // Every fourth piece is enough for a seed near the minimum (a curve's minimum spans many
+        // consecutive pieces); the seed only saves work, the result does not depend on it.
+        count += 1;
+        if (count - 1) % SEED_STRIDE != 0 {
+            return;
+        }
         let m = (p + q) * 0.5;
         if let Some(sq) = anchor_cell(map, m).and_then(|c| map.obstacle_distance_sq(c))
             && seed.is_none_or(|(best, _, _)| sq < best)
@@ -263,10 +274,9 @@ fn min_over_pieces(map: &CostMap, pieces: Pieces<'_>) -> f64 {
             seed = Some((sq, p, q));
         }
     });
-    let Some((_, p, q)) = seed else {
-        return f64::INFINITY;
-    };
-    let mut best = nearest_within(map, p, q, f64::INFINITY).map_or(f64::INFINITY, |(_, d)| d);
+    // Without a seed (no finite piece among those looked at) every piece is measured.
+    let mut best =
+        seed.and_then(|(_, p, q)| nearest_within(map, p, q, f64::INFINITY)).map_or(f64::INFINITY, |(_, d)| d);
     let mut last: Option<(Cell, f64)> = None;
     pieces.for_each(|p, q, h| {
         let m = (p + q) * 0.5;
@@ -528,6 +538,10 @@ mod tests {
             }
             if round % 7 == 3 {
                 pts.push(Vec2::new(-3.0, (h + 2) as f64));
+            }
+            if round % 11 == 5 {
+                // A point that is not finite first: its pieces count for nothing.
+                pts.insert(0, Vec2::new(f64::NAN, 0.0));
             }
             for pieces in [Pieces::Polyline(&pts), Pieces::Points(&pts)] {
                 let (got, want) = (min_over_pieces(&map, pieces), min_over_sorted_pieces(&map, pieces));
