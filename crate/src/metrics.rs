@@ -108,11 +108,33 @@ pub fn turning_angles(points: &[Vec2]) -> Vec<f64> {
             continue;
         }
         if i > 0 {
-            out.push(prev.map_or(0.0, |p| p.angle_to(d).abs()));
+            out.push(prev.map_or(0.0, |p| unsigned_angle(p, d)));
         }
         prev = Some(d);
     }
     out
+}
+
+/// The unsigned angle between two non-zero vectors, in `[0, π]`: `acos` of their normalised dot
+/// product `x`, as glam's `angle_to` computes it. Near 1 (turns below about 2.5°, almost every
+/// vertex of a finely sampled curve) the series `acos(1 − y) = √(2y) (1 + y/12 + 3y²/160 +
+/// 5y³/896 + 35y⁴/18432)` (next term below 1e-18 of it for `y ≤ 2⁻¹⁰`) replaces the library
+/// call: the same value to an ulp or two, from the same rounded `x`, so a rounding-noise turn
+/// still measures about what it did (0 where `x` rounds to 1, 2⁻²⁶ an ulp below) and counts as a
+/// turning vertex exactly where it did.
+///
+/// # Units
+/// Radians.
+fn unsigned_angle(a: Vec2, b: Vec2) -> f64 {
+    let x = (a.dot(b) / (a.length_squared() * b.length_squared()).sqrt()).clamp(-1.0, 1.0);
+    if x >= 1.0 - 1.0 / 1024.0 {
+        // Exact: x lies within a factor of 2 of 1.
+        let y = 1.0 - x;
+        let series = 1.0 + y * (1.0 / 12.0 + y * (3.0 / 160.0 + y * (5.0 / 896.0 + y * (35.0 / 18432.0))));
+        (2.0 * y).sqrt() * series
+    } else {
+        x.acos()
+    }
 }
 
 /// Measures a polyline given in continuous grid coordinates on a cost map (whose obstacle cells
@@ -295,6 +317,52 @@ mod tests {
     use super::*;
     use crate::grid::OccupancyGrid;
     use std::f64::consts::{FRAC_PI_4, PI};
+
+    #[test]
+    fn turning_angles_equal_glams_angle_to() {
+        // The heading change as first measured (glam's `angle_to`, a library acos): within a
+        // few ulps everywhere, the rounding-noise turns of collinear points included (so they
+        // count as turning vertices exactly where they did).
+        let mut state = 0x5851_f42d_4c95_7f2du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst_ulps = 0.0f64;
+        for round in 0..20_000 {
+            let scale = [1e-3, 1.0, 1e3][round % 3];
+            let a = Vec2::new(next() - 0.5, next() - 0.5) * scale;
+            let turn = match round % 4 {
+                0 => (next() - 0.5) * 0.1,
+                1 => (next() - 0.5) * 1e-6,
+                2 => PI - next() * 1e-3,
+                _ => (next() - 0.5) * std::f64::consts::TAU,
+            };
+            let b = Vec2::from_angle(turn).rotate(a) * (0.1 + next());
+            let (got, old) = (unsigned_angle(a, b), a.angle_to(b).abs());
+            let ulps = (got - old).abs() / (old.abs().max(f64::MIN_POSITIVE) * f64::EPSILON);
+            worst_ulps = worst_ulps.max(ulps);
+            assert!(ulps <= 4.0, "round {round}: {got} vs {old}");
+        }
+        // Collinear points far from the origin: noise turns measure what they did.
+        let (o, d) = (Vec2::new(1234.5, 987.25), Vec2::from_angle(0.7));
+        let mut at = 0.0;
+        let pts: Vec<Vec2> = (0..2000)
+            .map(|_| {
+                at += 1e-3 + next() * next() * 2.0;
+                o + d * at
+            })
+            .collect();
+        let old: Vec<f64> = pts.windows(3).map(|w| (w[1] - w[0]).angle_to(w[2] - w[1]).abs()).collect();
+        assert!(old.iter().any(|&t| t > 0.0), "the test needs noise turns");
+        for (g, o) in turning_angles(&pts).iter().zip(&old) {
+            assert!((g - o).abs() <= 4.0 * f64::EPSILON * o, "{g} vs {o}");
+            assert_eq!(*g > TURN_EPS_RAD, *o > TURN_EPS_RAD);
+        }
+        assert!(worst_ulps <= 4.0);
+    }
 
     #[test]
     fn degenerate_polylines() {
