@@ -142,6 +142,21 @@ impl BandedSym {
         }
     }
 
+    /// [`BandedSym::add_outer_fixed`] for the consecutive indices `first, first + 1, …,
+    /// first + N − 1` (inside the matrix, `N − 1` within the band; checked only in debug builds):
+    /// the same sums in the same order. Entry `(first + k, first + m)` lies `k·b + m` after the
+    /// block's first diagonal entry, so with the TEB's bandwidth every offset is a compile-time
+    /// constant inside one slice (one bounds check per block instead of one per row).
+    #[inline]
+    pub fn add_outer_block<const N: usize>(&mut self, first: usize, v: &[f64; N]) {
+        debug_assert!(N > 0 && first + N <= self.n && N - 1 <= self.b);
+        if self.b == HALF_BANDWIDTH_FAST {
+            add_outer_block_fixed::<HALF_BANDWIDTH_FAST, N>(&mut self.data, first, v);
+        } else {
+            add_outer_block_fixed_runtime::<N>(&mut self.data, self.b, first, v);
+        }
+    }
+
     /// Adds `v` to every diagonal entry (the damping of Levenberg–Marquardt).
     pub fn add_to_diagonal(&mut self, v: f64) {
         let (b, w) = (self.b, self.b + 1);
@@ -273,6 +288,30 @@ impl BandedSym {
 const HALF_BANDWIDTH_FAST: usize = 10;
 // factor_full_columns spells out the rows 2..=10 of its sweep
 const _: () = assert!(HALF_BANDWIDTH_FAST == 10);
+
+/// [`BandedSym::add_outer_block`] with the bandwidth `B` a constant.
+#[inline(always)]
+fn add_outer_block_fixed<const B: usize, const N: usize>(data: &mut [f64], first: usize, v: &[f64; N]) {
+    let base = first * (B + 1) + B;
+    let blk = &mut data[base..base + (N - 1) * B + N];
+    for k in 0..N {
+        for m in 0..=k {
+            blk[k * B + m] += v[k] * v[m];
+        }
+    }
+}
+
+/// [`BandedSym::add_outer_block`] for any bandwidth `b`.
+#[inline(always)]
+fn add_outer_block_fixed_runtime<const N: usize>(data: &mut [f64], b: usize, first: usize, v: &[f64; N]) {
+    let w = b + 1;
+    for k in 0..N {
+        let row = &mut data[(first + k) * w + b - k..(first + k) * w + b + 1];
+        for m in 0..=k {
+            row[m] += v[k] * v[m];
+        }
+    }
+}
 
 /// Factorises columns `0..end` (each with all `B` sub-diagonal entries inside the matrix) with
 /// the arithmetic of [`BandedSym::cholesky_in_place`]'s general loop, two columns per pass: the

@@ -41,6 +41,17 @@ pub trait ResidualSink {
         self.push(group, r, &row[..m]);
     }
 
+    /// [`ResidualSink::push_fixed`] for the `N` consecutive variables `first, first + 1, …,
+    /// first + N − 1` (zero partials allowed): the layout of most TEB terms, which sinks can
+    /// assemble with offsets known at compile time. The default forwards to `push_fixed`.
+    fn push_block<const N: usize>(&mut self, group: usize, r: f64, first: usize, jac: &[f64; N]) {
+        let mut idx = [0usize; N];
+        for (k, i) in idx.iter_mut().enumerate() {
+            *i = first + k;
+        }
+        self.push_fixed(group, r, &idx, jac);
+    }
+
     /// True when the residuals pushed so far already settle what the sink is collecting for
     /// (a trial point whose partial cost exceeds the current cost is rejected whatever follows),
     /// so [`LeastSquaresProblem::evaluate`] may stop early. The default never stops.
@@ -261,6 +272,29 @@ impl ResidualSink for NormalEquations {
         self.jtj.add_outer_fixed(idx, jac);
     }
 
+    /// Same sums as [`ResidualSink::push_fixed`] in the same order; the block's place in the
+    /// band needs one check instead of one per index pair.
+    #[inline]
+    fn push_block<const N: usize>(&mut self, group: usize, r: f64, first: usize, jac: &[f64; N]) {
+        let in_band = N > 0 && first + N <= self.g.len() && N - 1 <= self.jtj.half_bandwidth();
+        if !in_band || !r.is_finite() || jac.iter().any(|j| !j.is_finite()) {
+            // let the general path classify it
+            let mut row = [(0usize, 0.0f64); N];
+            for (k, (o, &j)) in row.iter_mut().zip(jac).enumerate() {
+                *o = (first + k, j);
+            }
+            return self.push(group, r, &row);
+        }
+        self.cost += r * r;
+        if self.cost > self.cost_limit {
+            return;
+        }
+        for (g, &j) in self.g[first..first + N].iter_mut().zip(jac) {
+            *g += j * r;
+        }
+        self.jtj.add_outer_block(first, jac);
+    }
+
     #[inline]
     fn saturated(&self) -> bool {
         self.cost > self.cost_limit
@@ -431,6 +465,36 @@ mod tests {
             s.push(0, x[0], &[(0, 1.0)]);
             for i in 0..self.0 - 1 {
                 s.push(0, x[i + 1] - x[i] - 1.0, &[(i, -1.0), (i + 1, 1.0)]);
+            }
+        }
+    }
+
+    #[test]
+    fn block_pushes_equal_indexed_pushes_bit_for_bit() {
+        // the TEB's bandwidth (compile-time kernel) and another one (general loop)
+        for (n, b) in [(40, 10), (23, 6)] {
+            let (mut by_index, mut by_block) = (NormalEquations::default(), NormalEquations::default());
+            by_index.reset(n, b);
+            by_block.reset(n, b);
+            for first in 0..n - 6 {
+                let jac: [f64; 7] = std::array::from_fn(|k| ((first * 7 + k) as f64 * 0.37).sin());
+                let r = (first as f64 * 0.11).cos();
+                let idx: [usize; 7] = std::array::from_fn(|k| first + k);
+                by_index.push_fixed(0, r, &idx, &jac);
+                by_block.push_block(0, r, first, &jac);
+                let j3 = [jac[0], 0.0, jac[2]];
+                by_index.push_fixed(0, -r, &[first, first + 1, first + 2], &j3);
+                by_block.push_block(0, -r, first, &j3);
+            }
+            assert_eq!(by_index.cost, by_block.cost);
+            // a block reaching past the matrix goes the general way and is reported
+            by_block.push_block(0, 1.0, n - 2, &[1.0, 1.0, 1.0]);
+            assert_eq!(by_block.out_of_band, 1);
+            assert_eq!(by_index.g, by_block.g);
+            for i in 0..n {
+                for j in i.saturating_sub(b)..=i {
+                    assert_eq!(by_index.jtj.get(i, j), by_block.jtj.get(i, j), "({i}, {j})");
+                }
             }
         }
     }

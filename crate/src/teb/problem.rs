@@ -210,9 +210,15 @@ fn emit<S: ResidualSink, const N: usize>(
         return;
     }
     if idx.iter().all(|i| i.is_some()) {
-        // interior terms (all inputs free) take the unrolled path, zero partials included
+        // interior terms (all inputs free) take the unrolled paths, zero partials included;
+        // most take consecutive variables (a pose, a segment, two segments)
         let vars = idx.map(|i| i.unwrap_or(0));
-        sink.push_fixed(term as usize, sw * r.value, &vars, &r.grad.map(|g| sw * g));
+        let jac = r.grad.map(|g| sw * g);
+        if vars.iter().enumerate().all(|(k, &v)| v == vars[0] + k) {
+            sink.push_block(term as usize, sw * r.value, vars[0], &jac);
+        } else {
+            sink.push_fixed(term as usize, sw * r.value, &vars, &jac);
+        }
         return;
     }
     let mut jac = [(0usize, 0.0f64); 11];
@@ -226,6 +232,13 @@ fn emit<S: ResidualSink, const N: usize>(
         }
     }
     sink.push(term as usize, sw * r.value, &jac[..m]);
+}
+
+/// A term of `[x₁, y₁, θ₁, x₂, y₂, θ₂]` as one of the segment's `[x₁, y₁, θ₁, ΔT, x₂, y₂, θ₂]`.
+#[inline]
+fn with_dt_gap(r: &terms::Residual<6>) -> terms::Residual<7> {
+    let g = &r.grad;
+    terms::Residual { value: r.value, grad: [g[0], g[1], g[2], 0.0, g[3], g[4], g[5]] }
 }
 
 fn pose_idx(v: Option<usize>) -> [Option<usize>; 3] {
@@ -385,10 +398,11 @@ impl LeastSquaresProblem for TebProblem<'_> {
                 emit(sink, Term::WheelSpeed, w_wheel, &el, &seg);
                 emit(sink, Term::WheelSpeed, w_wheel, &er, &seg);
             }
+            // the kinematics leave ΔT out: with a zero partial for it they span the segment's
+            // consecutive variables like the other segment terms (zeros add nothing)
             let [nh, fd] = terms::kinematics_trig(p1, sc1, p2, sc2);
-            let kin = [i1[0], i1[1], i1[2], i2[0], i2[1], i2[2]];
-            emit(sink, Term::KinematicsNh, w_nh, &nh, &kin);
-            emit(sink, Term::KinematicsForwardDrive, w_fd, &fd, &kin);
+            emit(sink, Term::KinematicsNh, w_nh, &with_dt_gap(&nh), &seg);
+            emit(sink, Term::KinematicsForwardDrive, w_fd, &with_dt_gap(&fd), &seg);
             emit(sink, Term::TimeOptimal, w_t, &terms::time_optimal(dt), &[Some(dt_var(k))]);
 
             if k == 0 {

@@ -173,7 +173,7 @@ fn segment_velocity_trig(p1: PoseVec, (s1, c1): (f64, f64), inv_dt: f64, p2: Pos
     let (dx, dy) = (p2[0] - p1[0], p2[1] - p1[1]);
     let dist = (dx * dx + dy * dy).sqrt();
     let u = (dx * c1 + dy * s1) / SIGN_SMOOTHING_M;
-    let sg = u.tanh();
+    let sg = smooth_sign(u);
     // d sign / d(dx c1 + dy s1); exactly zero once tanh has saturated (almost every segment)
     let dsg = if sg * sg == 1.0 { 0.0 } else { (1.0 - sg * sg) / SIGN_SMOOTHING_M };
     let k = dist * inv_dt;
@@ -189,6 +189,22 @@ fn segment_velocity_trig(p1: PoseVec, (s1, c1): (f64, f64), inv_dt: f64, p2: Pos
     let gth = dsg * (-dx * s1 + dy * c1) * k;
     Residual { value: v, grad: [-gx, -gy, gth, -v * inv_dt, gx, gy, 0.0] }
 }
+
+/// `tanh(u)`, without the call where it is ±1 in floating point (|u| ≥ 22: 1 − tanh u < 10⁻¹⁹,
+/// below half a unit in the last place of 1), which is almost every segment.
+#[inline]
+fn smooth_sign(u: f64) -> f64 {
+    if u >= SATURATED_TANH {
+        1.0
+    } else if u <= -SATURATED_TANH {
+        -1.0
+    } else {
+        u.tanh()
+    }
+}
+
+/// From here on `tanh` rounds to ±1 in `f64` (1 − tanh 22 ≈ 1.6·10⁻¹⁹ < 2⁻⁵³).
+const SATURATED_TANH: f64 = 22.0;
 
 /// Angular velocity of one segment, `normalize(θ₂ − θ₁) / ΔT`, as a 7-input residual.
 ///
