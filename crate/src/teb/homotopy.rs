@@ -32,7 +32,11 @@
 use super::band::Band;
 use super::config::{TebConfig, TebError};
 use super::obstacles::MovingDisc;
-use super::optimizer::{Record, TebInput, TebResult, TebWorkspace, optimize};
+use super::optimizer::{
+    OuterProgress, Record, TebInput, TebResult, TebWorkspace, band_costs, finish, initial_band, optimize,
+    run_outer_iterations,
+};
+use super::problem::TermCosts;
 use super::terms::wrap;
 use crate::distance::ClearanceField;
 use crate::geom::{Cell, Point, Pose, Vec2};
@@ -321,18 +325,48 @@ struct Class {
 }
 
 /// Keeps the bands of every class between control cycles; one per robot.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct HomotopyPlanner {
     classes: Vec<Class>,
     best: Option<u64>,
     next_id: u64,
     ws: TebWorkspace,
+    refine_cost_ratio: f64,
+    refine_after_outer: usize,
 }
+
+impl Default for HomotopyPlanner {
+    fn default() -> Self {
+        HomotopyPlanner {
+            classes: Vec::new(),
+            best: None,
+            next_id: 0,
+            ws: TebWorkspace::default(),
+            refine_cost_ratio: REFINE_COST_RATIO,
+            refine_after_outer: REFINE_AFTER_OUTER,
+        }
+    }
+}
+
+/// After every class's first [`REFINE_AFTER_OUTER`] outer iterations, only the classes whose
+/// selection cost is within this factor of the cheapest one's (and the class followed so far)
+/// run the remaining outer iterations; teb_local_planner optimises every class fully. The others
+/// keep the band they have, costed with the obstacle weight of the last outer iteration, as their
+/// candidate and warm start. Measured on the bench's `four_classes` scene and
+/// `maps/box-on-path.json`: see the README.
+pub const REFINE_COST_RATIO: f64 = 1.5;
+
+/// Outer iterations every class runs before [`REFINE_COST_RATIO`] is applied.
+pub const REFINE_AFTER_OUTER: usize = 3;
 
 /// The selection cost of a result: the objective with the obstacle terms scaled by
 /// `selection_obst_cost_scale` and via-points by `selection_viapoint_cost_scale`.
 pub fn selection_cost(cfg: &TebConfig, r: &TebResult) -> f64 {
-    let c = &r.costs;
+    selection_cost_of(cfg, &r.costs)
+}
+
+/// [`selection_cost`] from a band's weighted costs.
+fn selection_cost_of(cfg: &TebConfig, c: &TermCosts) -> f64 {
     let obst = c.obstacle + c.inflation + c.dynamic_obstacle + c.dynamic_obstacle_inflation;
     c.total + (cfg.selection_obst_cost_scale - 1.0) * obst + (cfg.selection_viapoint_cost_scale - 1.0) * c.via_point
 }
@@ -352,6 +386,14 @@ impl HomotopyPlanner {
     #[doc(hidden)]
     pub fn set_loop_variant(&mut self, variant: super::optimizer::LoopVariant) {
         self.ws.variant = variant;
+    }
+
+    /// Sets [`REFINE_COST_RATIO`] and [`REFINE_AFTER_OUTER`] for this planner (a ratio of ∞
+    /// refines every class, as teb_local_planner: the bench's baseline).
+    #[doc(hidden)]
+    pub fn set_refinement(&mut self, ratio: f64, after_outer: usize) {
+        self.refine_cost_ratio = ratio;
+        self.refine_after_outer = after_outer;
     }
 
     /// Number of classes kept.
@@ -422,16 +464,37 @@ impl HomotopyPlanner {
                 kept.push((Class { id, band: None, guide, initial_plan: false }, sig));
             }
         }
-        // 4. optimise every class in its own topology; drop those that collapsed into another
-        let mut results: Vec<(Class, TebResult, Vec<f64>)> = Vec::new();
+        // 4. optimise every class in its own topology: first every class's first
+        //    `refine_after_outer` outer iterations, then the remaining ones for the classes that
+        //    can still be chosen (see `REFINE_COST_RATIO`); drop those that collapsed into another
+        let mut runs = Vec::with_capacity(kept.len());
         for (mut c, _) in kept {
             let guide_input = TebInput { path: &c.guide, ..*input };
-            let r = if c.band.is_none() {
-                // a fresh band along the guide: start → guide → goal
-                optimize(cfg, &guide_input, None, Record::None, &mut self.ws)?
+            // a fresh band along the guide (start → guide → goal), or last cycle's pruned
+            let mut band = initial_band(cfg, &guide_input, c.band.take());
+            let mut progress = OuterProgress::new(cfg);
+            let stage = self.refine_after_outer;
+            run_outer_iterations(cfg, &guide_input, &mut band, None, &mut self.ws, &mut progress, stage)?;
+            let w = progress.stats.final_weight_obstacle;
+            let costs = band_costs(cfg, &guide_input, &band, w, &mut self.ws);
+            runs.push((c, band, progress, selection_cost_of(cfg, &costs)));
+        }
+        let cheapest = runs.iter().map(|r| r.3).fold(f64::INFINITY, f64::min);
+        let mut results: Vec<(Class, TebResult, Vec<f64>)> = Vec::new();
+        for (mut c, mut band, mut progress, stage_cost) in runs {
+            let guide_input = TebInput { path: &c.guide, ..*input };
+            let refine = Some(c.id) == self.best || stage_cost <= self.refine_cost_ratio * cheapest;
+            let cost_weight = if refine {
+                let all_outer = cfg.no_outer_iterations;
+                run_outer_iterations(cfg, &guide_input, &mut band, None, &mut self.ws, &mut progress, all_outer)?;
+                progress.stats.final_weight_obstacle
             } else {
-                optimize(cfg, &guide_input, c.band.take(), Record::None, &mut self.ws)?
+                // costed with the weight its last outer iteration would have had, so that its
+                // lower weight does not make it look cheaper than the refined classes
+                let left = cfg.no_outer_iterations.saturating_sub(1).min(i32::MAX as usize) as i32;
+                cfg.weight_obstacle * cfg.weight_adapt_factor.powi(left)
             };
+            let r = finish(cfg, &guide_input, band, progress.stats, Vec::new(), cost_weight, &mut self.ws);
             let sig = signature(&r.band.poses.iter().map(|p| p.pos).collect::<Vec<_>>(), &all);
             if results.iter().any(|(_, _, s)| same_class(s, &sig)) {
                 continue;
@@ -500,6 +563,56 @@ impl HomotopyPlanner {
 mod tests {
     use super::*;
     use crate::teb::ObstacleSet;
+
+    #[test]
+    fn outer_iterations_in_stages_equal_one_run() {
+        use crate::teb::bench;
+        use crate::teb::optimizer::optimize_band;
+        for s in [bench::scenarios().remove(3), bench::four_classes()] {
+            let input = bench::input(&s);
+            let fresh = Band::from_path(s.start, s.goal, &s.path, &s.config);
+            let (mut whole, mut staged) = (fresh.clone(), fresh);
+            let mut ws = TebWorkspace::default();
+            let stats = optimize_band(&s.config, &input, &mut whole, None, &mut ws).unwrap();
+            let mut progress = OuterProgress::new(&s.config);
+            for until in [1, 1, 3, 4, 9] {
+                run_outer_iterations(&s.config, &input, &mut staged, None, &mut ws, &mut progress, until).unwrap();
+            }
+            assert_eq!(staged, whole, "{}", s.name);
+            assert_eq!(progress.stats, stats, "{}", s.name);
+        }
+    }
+
+    #[test]
+    fn refining_only_the_promising_classes_chooses_as_refining_all() {
+        // the bench's four-class scene over cycles with the start moving along the chosen band:
+        // the same class with the same cost in every cycle
+        use crate::teb::bench;
+        let s0 = bench::four_classes();
+        let blobs: Vec<Blob> = s0.obstacles.discs.iter().map(|d| Blob::disc(d.center, d.radius_m)).collect();
+        let run = |ratio: f64| {
+            let mut s = s0.clone();
+            let mut hp = HomotopyPlanner::default();
+            hp.set_refinement(ratio, REFINE_AFTER_OUTER);
+            let mut chosen = Vec::new();
+            let mut others: Vec<f64> = Vec::new();
+            for _ in 0..10 {
+                let out = hp.plan(&s.config, &bench::input(&s), &blobs).unwrap();
+                let c = out.candidates.iter().find(|c| c.chosen).unwrap();
+                chosen.push((c.class_id, c.cost));
+                others.extend(out.candidates.iter().filter(|o| !o.chosen).map(|o| o.cost / c.cost));
+                s.start = out.best.band.poses[3];
+            }
+            (chosen, others)
+        };
+        let (all, all_others) = run(f64::INFINITY);
+        let (some, _) = run(REFINE_COST_RATIO);
+        assert_eq!(some, all);
+        // not a trivial scene: the choice changes between classes, and some candidates are
+        // dearer than the ratio (those a staged run leaves unrefined)
+        assert!(all.iter().any(|c| c.0 != all[0].0), "{all:?}");
+        assert!(all_others.iter().any(|r| *r > REFINE_COST_RATIO), "{all_others:?}");
+    }
 
     #[test]
     fn winding_tells_sides_apart() {

@@ -217,15 +217,37 @@ pub fn optimize(
 ) -> Result<TebResult, TebError> {
     cfg.validate()?;
     check_input(input)?;
-    let mut band = match warm {
+    let mut band = initial_band(cfg, input, warm);
+    let mut history = Vec::new();
+    let stats = optimize_band(cfg, input, &mut band, (record == Record::History).then_some(&mut history), ws)?;
+    let w_ob = stats.final_weight_obstacle;
+    Ok(finish(cfg, input, band, stats, history, w_ob, ws))
+}
+
+/// The band [`optimize`] starts from: `warm` pruned to the new ends, or a fresh one along the
+/// path when there is none (or it is malformed).
+pub(crate) fn initial_band(cfg: &TebConfig, input: &TebInput<'_>, warm: Option<Band>) -> Band {
+    match warm {
         Some(mut b) if band_ok(&b) => {
             b.update_and_prune(input.start, input.goal, cfg);
             b
         }
         _ => Band::from_path(input.start, input.goal, input.path, cfg),
-    };
-    let mut history = Vec::new();
-    let mut stats = optimize_band(cfg, input, &mut band, (record == Record::History).then_some(&mut history), ws)?;
+    }
+}
+
+/// What [`optimize`] does after the iterations: the time scaling to the limits, the costs (with
+/// the obstacle weight `cost_weight_obstacle`, [`TebStats::final_weight_obstacle`] there), the
+/// trajectory and the feasibility report of the result.
+pub(crate) fn finish(
+    cfg: &TebConfig,
+    input: &TebInput<'_>,
+    mut band: Band,
+    mut stats: TebStats,
+    history: Vec<BandSnapshot>,
+    cost_weight_obstacle: f64,
+    ws: &mut TebWorkspace,
+) -> TebResult {
     if cfg.time_scale_to_limits {
         let unscaled = band.dts_s.clone();
         stats.time_scaling = scale_to_limits(&mut band, cfg, input.start_twist, input.goal_twist);
@@ -246,10 +268,12 @@ pub fn optimize(
             }
         }
     }
-    let costs = final_costs(cfg, input, &band, stats.final_weight_obstacle, ws);
+    // the path of this input (a homotopy class's guide), whatever the workspace held last
+    prepare_path(cfg, input.path, ws);
+    let costs = final_costs(cfg, input, &band, cost_weight_obstacle, ws);
     let trajectory = Trajectory::from_band(&band, cfg, input.goal_twist);
     let feasibility = feasibility(&band, cfg, input.field, input.moving, input.start_twist, input.goal_twist);
-    Ok(TebResult { band, trajectory, costs, feasibility, stats, history })
+    TebResult { band, trajectory, costs, feasibility, stats, history }
 }
 
 /// The weighted costs of `band` for `input` with the obstacle weights reached after
@@ -376,9 +400,58 @@ pub fn optimize_band(
     cfg: &TebConfig,
     input: &TebInput<'_>,
     band: &mut Band,
-    mut history: Option<&mut Vec<BandSnapshot>>,
+    history: Option<&mut Vec<BandSnapshot>>,
     ws: &mut TebWorkspace,
 ) -> Result<TebStats, TebError> {
+    let mut progress = OuterProgress::new(cfg);
+    run_outer_iterations(cfg, input, band, history, ws, &mut progress, cfg.no_outer_iterations)?;
+    Ok(progress.stats)
+}
+
+/// Where [`run_outer_iterations`] stopped, so that a later call goes on from there (the homotopy
+/// planner runs every class's first outer iterations before it refines the promising ones).
+#[derive(Clone, Debug)]
+pub(crate) struct OuterProgress {
+    /// The next outer iteration's 0-based number.
+    next_outer: usize,
+    /// Its obstacle weight.
+    weight_obstacle: f64,
+    /// Its LM configuration (the damping carried over from the last one).
+    lm: LmConfig,
+    /// The last outer iteration's verdict that another one could not matter (checked with the
+    /// resize at the start of the next one).
+    converged: bool,
+    /// True once the loop stopped early (converged) or ran every outer iteration.
+    done: bool,
+    /// The counters so far.
+    pub(crate) stats: TebStats,
+}
+
+impl OuterProgress {
+    /// Before the first outer iteration.
+    pub(crate) fn new(cfg: &TebConfig) -> Self {
+        OuterProgress {
+            next_outer: 0,
+            weight_obstacle: cfg.weight_obstacle,
+            lm: LmConfig { max_iterations: cfg.no_inner_iterations, ..LmConfig::default() },
+            converged: false,
+            done: false,
+            stats: TebStats { final_weight_obstacle: cfg.weight_obstacle, ..TebStats::default() },
+        }
+    }
+}
+
+/// [`optimize_band`]'s loop from where `progress` stopped up to (not including) outer iteration
+/// `until`: the same iterations, in the same order, as one uninterrupted run.
+pub(crate) fn run_outer_iterations(
+    cfg: &TebConfig,
+    input: &TebInput<'_>,
+    band: &mut Band,
+    mut history: Option<&mut Vec<BandSnapshot>>,
+    ws: &mut TebWorkspace,
+    progress: &mut OuterProgress,
+    until: usize,
+) -> Result<(), TebError> {
     cfg.validate()?;
     check_input(input)?;
     if !band_ok(band) {
@@ -389,26 +462,23 @@ pub fn optimize_band(
     band.poses[last] = input.goal;
     prepare_path(cfg, input.path, ws);
     let reference = ws.variant == LoopVariant::Reference;
-    let mut lm_cfg = LmConfig {
-        max_iterations: cfg.no_inner_iterations,
-        relative_decrease_tolerance: if reference { 0.0 } else { CONVERGED_RELATIVE_DECREASE },
-        initial_damping_factor: if reference {
-            LmConfig::default().initial_damping_factor
-        } else {
-            INITIAL_DAMPING_FACTOR
-        },
-        ..LmConfig::default()
-    };
-    let mut stats = TebStats { final_weight_obstacle: cfg.weight_obstacle, ..TebStats::default() };
-    let mut weight_obstacle = cfg.weight_obstacle;
-    let mut converged = false;
-    for outer in 0..cfg.no_outer_iterations {
+    let lm_cfg = &mut progress.lm;
+    lm_cfg.relative_decrease_tolerance = if reference { 0.0 } else { CONVERGED_RELATIVE_DECREASE };
+    lm_cfg.initial_damping_factor =
+        if reference { LmConfig::default().initial_damping_factor } else { INITIAL_DAMPING_FACTOR };
+    let stats = &mut progress.stats;
+    let mut weight_obstacle = progress.weight_obstacle;
+    let mut converged = progress.converged;
+    let end = until.min(cfg.no_outer_iterations);
+    let mut outer = progress.next_outer;
+    while outer < end && !progress.done {
         let resized = cfg.teb_autosize && band.resize_with(cfg, !reference);
         // Early stop (not in teb_local_planner, which always runs every outer iteration): the
         // last outer iteration's LM converged, the band keeps its size, and raising the obstacle
         // weight would change the objective by a negligible fraction, so another outer
         // iteration would start where this one ended and return the same band.
         if converged && !resized {
+            progress.done = true;
             break;
         }
         associate(band, ws);
@@ -432,7 +502,7 @@ pub fn optimize_band(
             h.push(BandSnapshot { outer, inner: 0, cost: p.term_costs(&ws.x).total, band: band.clone() });
         }
         let template: &Band = band;
-        let report = minimize(&p, &mut ws.x, &lm_cfg, &mut ws.lm, |info, x| {
+        let report = minimize(&p, &mut ws.x, lm_cfg, &mut ws.lm, |info, x| {
             if let Some(h) = history.as_deref_mut() {
                 let mut b = template.clone();
                 problem::unpack(x, &mut b);
@@ -457,6 +527,13 @@ pub fn optimize_band(
                 let adaptive = c.obstacle + c.dynamic_obstacle;
                 adaptive * (cfg.weight_adapt_factor - 1.0) <= CONVERGED_WEIGHT_SHARE * c.total
             });
+        outer += 1;
     }
-    Ok(stats)
+    progress.next_outer = outer;
+    progress.weight_obstacle = weight_obstacle;
+    progress.converged = converged;
+    if outer >= cfg.no_outer_iterations {
+        progress.done = true;
+    }
+    Ok(())
 }

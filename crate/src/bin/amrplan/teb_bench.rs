@@ -10,7 +10,7 @@ use amrplan::teb::bench::ScenarioSummary;
 use amrplan::teb::bench::{
     Scenario, dense_with_poses, four_classes, input as bench_input, run as run_scenario, scenarios, summarize,
 };
-use amrplan::teb::homotopy::{Blob, HomotopyPlanner};
+use amrplan::teb::homotopy::{Blob, HomotopyPlanner, REFINE_AFTER_OUTER, REFINE_COST_RATIO};
 use amrplan::teb::problem::{self, TebProblem};
 use amrplan::teb::{Band, IndexedObstacles, LoopVariant, TebConfig, TebError, TebResult, TebWorkspace};
 use std::time::Instant;
@@ -179,12 +179,20 @@ fn scaling(runs: usize, sizes: &[usize], ws: &mut TebWorkspace) -> Result<(), St
 }
 
 /// One homotopy cycle on [`four_classes`]: exploration plus one optimisation per class, from
-/// scratch (cold) and warm-started from the previous cycle's bands.
+/// scratch (cold) and warm-started from the previous cycle's bands; with the current loop as it
+/// is (only the promising classes refined after their first outer iterations), with every class
+/// refined (teb_local_planner's way), and with the old loop.
 fn homotopy_cycle(runs: usize) -> Result<(), String> {
     let current = four_classes();
     let old = reference(&current);
     let blobs: Vec<Blob> = current.obstacles.discs.iter().map(|d| Blob::disc(d.center, d.radius_m)).collect();
-    for variant in [LoopVariant::Converging, LoopVariant::Reference] {
+    let rows = [
+        (LoopVariant::Converging, REFINE_COST_RATIO, "current loop"),
+        (LoopVariant::Converging, f64::INFINITY, "current loop, every class refined"),
+        (LoopVariant::Reference, f64::INFINITY, "old loop"),
+    ];
+    let mut medians = Vec::new();
+    for (variant, ratio, label) in rows {
         let s = if variant == LoopVariant::Reference { &old } else { &current };
         let input = bench_input(s);
         let (mut cold, mut warm) = (Vec::new(), Vec::new());
@@ -192,6 +200,7 @@ fn homotopy_cycle(runs: usize) -> Result<(), String> {
         for _ in 0..runs {
             let mut hp = HomotopyPlanner::default();
             hp.set_loop_variant(variant);
+            hp.set_refinement(ratio, REFINE_AFTER_OUTER);
             let t0 = Instant::now();
             let out = hp.plan(&s.config, &input, &blobs).map_err(|e| format!("homotopy: {e}"))?;
             cold.push(t0.elapsed().as_secs_f64() * 1e6);
@@ -202,13 +211,15 @@ fn homotopy_cycle(runs: usize) -> Result<(), String> {
         }
         cold.sort_by(f64::total_cmp);
         warm.sort_by(f64::total_cmp);
+        let (c, w) = (cold[cold.len() / 2], warm[warm.len() / 2]);
+        medians.push((c, w));
         outln!(
-            "homotopy cycle ({}, {classes} classes, {} loop): cold median {:.1} us, warm-started median {:.1} us",
-            s.name,
-            if variant == LoopVariant::Reference { "old" } else { "current" },
-            cold[cold.len() / 2],
-            warm[warm.len() / 2]
+            "homotopy cycle ({}, {classes} classes, {label}): cold median {c:.1} us, warm-started median {w:.1} us",
+            s.name
         );
+    }
+    if let [(c, w), (ca, wa), ..] = medians[..] {
+        outln!("  refining only the promising classes: {:.2}x cold, {:.2}x warm-started", ca / c, wa / w);
     }
     Ok(())
 }
