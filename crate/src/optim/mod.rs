@@ -306,7 +306,6 @@ impl ResidualSink for NormalEquations {
 pub struct LmWorkspace {
     current: NormalEquations,
     trial: NormalEquations,
-    system: BandedSym,
     delta: Vec<f64>,
     x_trial: Vec<f64>,
 }
@@ -371,12 +370,15 @@ pub fn minimize<P: LeastSquaresProblem>(
         }
         let mut accepted = false;
         for _ in 0..cfg.max_damping_tries.max(1) {
-            ws.system.copy_from(&ws.current.jtj);
-            ws.system.add_to_diagonal(lambda);
+            // the damped system is factorised in the trial's matrix, which the trial evaluation
+            // overwrites next anyway: one band less for the cache (long bands exceed it)
+            let system = &mut ws.trial.jtj;
+            system.copy_from(&ws.current.jtj);
+            system.add_to_diagonal(lambda);
             for (d, g) in ws.delta.iter_mut().zip(&ws.current.g) {
                 *d = -g;
             }
-            if !ws.system.cholesky_solve_in_place(&mut ws.delta) {
+            if !system.cholesky_solve_in_place(&mut ws.delta) {
                 lambda *= nu;
                 nu *= 2.0;
                 continue;
