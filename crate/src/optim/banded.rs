@@ -181,7 +181,7 @@ impl BandedSym {
     /// of the trailing band runs over contiguous slices. The LDLᵀ form keeps the square root off
     /// the critical path from one column to the next (one division and two multiply-adds remain).
     pub fn cholesky_in_place(&mut self) -> bool {
-        self.factor::<false>(&mut [], None)
+        self.factor::<false>(&mut [])
     }
 
     /// Factorises like [`BandedSym::cholesky_in_place`] and solves `A·x = rhs` in place, with
@@ -189,23 +189,7 @@ impl BandedSym {
     /// once less). The result equals factorising and then calling [`BandedSym::solve_in_place`],
     /// bit for bit. Returns false (with `x` partly overwritten) when `A` is not positive definite.
     pub fn cholesky_solve_in_place(&mut self, x: &mut [f64]) -> bool {
-        if x.len() < self.n || !self.factor::<true>(x, None) {
-            return false;
-        }
-        self.back_substitute(x);
-        true
-    }
-
-    /// `self ← src + shift·I`, then [`BandedSym::cholesky_solve_in_place`], bit for bit, with
-    /// the copy done row by row just ahead of the factorisation (each row is copied when the
-    /// factorisation first needs it, so it is still in the cache: one pass over the band less
-    /// than copying first). Levenberg–Marquardt's damped step.
-    pub fn cholesky_solve_damped_from(&mut self, src: &BandedSym, shift: f64, x: &mut [f64]) -> bool {
-        self.n = src.n;
-        self.b = src.b;
-        // every entry is overwritten by the copy before it is read
-        self.data.resize(src.data.len(), 0.0);
-        if x.len() < self.n || !self.factor::<true>(x, Some((&src.data, shift))) {
+        if x.len() < self.n || !self.factor::<true>(x) {
             return false;
         }
         self.back_substitute(x);
@@ -213,24 +197,20 @@ impl BandedSym {
     }
 
     /// The factorisation, and with `SOLVE` the forward substitution of `x` along with it.
-    /// `source`: the matrix to factorise as `(band, diagonal shift)`, copied into `self.data`
-    /// row by row as the factorisation reaches it (None: `self.data` already holds it).
-    fn factor<const SOLVE: bool>(&mut self, x: &mut [f64], source: Option<(&[f64], f64)>) -> bool {
+    fn factor<const SOLVE: bool>(&mut self, x: &mut [f64]) -> bool {
         let (n, b) = (self.n, self.b);
         self.col.clear();
         self.col.resize(b, 0.0);
         self.inv_diag.clear();
         self.inv_diag.resize(n, 0.0);
-        let mut rows = RowCopy { source, copied: 0, w: b + 1 };
         // columns whose whole band lies inside the matrix go through a kernel with the bandwidth
         // fixed at compile time (unrolled, no bounds checks); the rest through the general loop
         let full = n.saturating_sub(b);
         let done = match b {
-            HALF_BANDWIDTH_FAST => factor_full_columns::<SOLVE>(&mut self.data, &mut self.inv_diag, x, full, &mut rows),
+            HALF_BANDWIDTH_FAST => factor_full_columns::<SOLVE>(&mut self.data, &mut self.inv_diag, x, full),
             _ => Some(0),
         };
         let Some(done) = done else { return false };
-        rows.up_to(&mut self.data, n);
         let w = b + 1;
         for j in done..n {
             let d = self.data[j * w + b];
@@ -348,14 +328,12 @@ fn factor_full_columns<const SOLVE: bool>(
     inv_diag: &mut [f64],
     x: &mut [f64],
     end: usize,
-    rows: &mut RowCopy<'_>,
 ) -> Option<usize> {
     const B: usize = HALF_BANDWIDTH_FAST;
     let w = B + 1;
     let pivot_ok = |d: f64| d.is_finite() && d > 0.0;
     let mut j = 0;
     while j + 1 < end {
-        rows.up_to(data, j + B + 2);
         // rows j..=j + B + 1, local indices: entry (r, c) at r·w + B + c − r
         let blk = &mut data[j * w..(j + B + 2) * w];
         let d0 = blk[B];
@@ -418,35 +396,6 @@ fn factor_full_columns<const SOLVE: bool>(
         j += 2;
     }
     Some(j)
-}
-
-/// The rows of the matrix being factorised that still have to be copied in (see
-/// [`BandedSym::cholesky_solve_damped_from`]).
-struct RowCopy<'a> {
-    /// The band to copy and the shift added to its diagonal (None: nothing to copy).
-    source: Option<(&'a [f64], f64)>,
-    /// Rows copied so far.
-    copied: usize,
-    /// Stored entries per row (`b + 1`).
-    w: usize,
-}
-
-impl RowCopy<'_> {
-    /// Copies the rows up to (not including) `end`, each with the shift on its diagonal entry
-    /// (the row's last).
-    #[inline]
-    fn up_to(&mut self, data: &mut [f64], end: usize) {
-        let Some((src, shift)) = self.source else { return };
-        let w = self.w;
-        if end > self.copied {
-            let (a, z) = (self.copied * w, end * w);
-            data[a..z].copy_from_slice(&src[a..z]);
-            for d in data[a + w - 1..z].iter_mut().step_by(w) {
-                *d += shift;
-            }
-            self.copied = end;
-        }
-    }
 }
 
 /// Length of [`factor_full_columns`]'s column buffers.
@@ -593,31 +542,6 @@ mod tests {
         }
         assert!(!BandedSym::new(3, 1).cholesky_solve_in_place(&mut [1.0, 2.0, 3.0]));
         assert!(!BandedSym::new(3, 1).cholesky_solve_in_place(&mut [1.0]));
-    }
-
-    #[test]
-    fn damped_solve_from_equals_copy_shift_then_solve_bit_for_bit() {
-        for &(n, b) in &[(1, 0), (9, 2), (7, 10), (11, 10), (30, 10), (31, 10), (64, 5)] {
-            let mut m = BandedSym::new(n, b);
-            for i in 0..n {
-                for j in i.saturating_sub(b)..=i {
-                    let v = if i == j { 3.0 * b as f64 + 2.0 } else { ((i * 31 + j * 17) % 13) as f64 / 13.0 - 0.5 };
-                    m.add(i, j, v);
-                }
-            }
-            let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
-            let mut separate = m.clone();
-            separate.add_to_diagonal(0.37);
-            let mut want = rhs.clone();
-            assert!(separate.cholesky_solve_in_place(&mut want));
-            // into a matrix of another shape and content, as LM reuses its trial matrix
-            let mut fused = BandedSym::new(n + 3, b + 1);
-            fused.add(0, 0, 5.0);
-            let mut got = rhs.clone();
-            assert!(fused.cholesky_solve_damped_from(&m, 0.37, &mut got));
-            assert_eq!(got, want, "n={n} b={b}");
-            assert_eq!(fused.data, separate.data);
-        }
     }
 
     #[test]

@@ -372,10 +372,13 @@ pub fn minimize<P: LeastSquaresProblem>(
         for _ in 0..cfg.max_damping_tries.max(1) {
             // the damped system is factorised in the trial's matrix, which the trial evaluation
             // overwrites next anyway: one band less for the cache (long bands exceed it)
+            let system = &mut ws.trial.jtj;
+            system.copy_from(&ws.current.jtj);
+            system.add_to_diagonal(lambda);
             for (d, g) in ws.delta.iter_mut().zip(&ws.current.g) {
                 *d = -g;
             }
-            if !ws.trial.jtj.cholesky_solve_damped_from(&ws.current.jtj, lambda, &mut ws.delta) {
+            if !system.cholesky_solve_in_place(&mut ws.delta) {
                 lambda *= nu;
                 nu *= 2.0;
                 continue;
