@@ -349,11 +349,11 @@ impl Default for HomotopyPlanner {
 }
 
 /// After every class's first [`REFINE_AFTER_OUTER`] outer iterations, only the classes whose
-/// selection cost is within this factor of the cheapest one's (and the class followed so far)
-/// run the remaining outer iterations; teb_local_planner optimises every class fully. The others
-/// keep the band they have, costed with the obstacle weight of the last outer iteration, as their
-/// candidate and warm start. Measured on the bench's `four_classes` scene and
-/// `maps/box-on-path.json`: see the README.
+/// selection cost is within this factor of the cheapest one's (and the class followed so far,
+/// and those whose loop already stopped) run the remaining outer iterations; teb_local_planner
+/// optimises every class fully. The others keep the band they have, costed with the obstacle
+/// weight of the last outer iteration, as their candidate and warm start. Measured on the
+/// bench's `four_classes` scene and `maps/box-on-path.json`: see the README.
 pub const REFINE_COST_RATIO: f64 = 1.5;
 
 /// Outer iterations every class runs before [`REFINE_COST_RATIO`] is applied.
@@ -483,7 +483,8 @@ impl HomotopyPlanner {
         let mut results: Vec<(Class, TebResult, Vec<f64>)> = Vec::new();
         for (mut c, mut band, mut progress, stage_cost) in runs {
             let guide_input = TebInput { path: &c.guide, ..*input };
-            let refine = Some(c.id) == self.best || stage_cost <= self.refine_cost_ratio * cheapest;
+            // a class whose loop already stopped is finished as it would be by a full run
+            let refine = progress.done() || Some(c.id) == self.best || stage_cost <= self.refine_cost_ratio * cheapest;
             let cost_weight = if refine {
                 let all_outer = cfg.no_outer_iterations;
                 run_outer_iterations(cfg, &guide_input, &mut band, None, &mut self.ws, &mut progress, all_outer)?;

@@ -439,6 +439,11 @@ impl OuterProgress {
             stats: TebStats { final_weight_obstacle: cfg.weight_obstacle, ..TebStats::default() },
         }
     }
+
+    /// True when no outer iteration is left: every one ran, or the loop stopped early.
+    pub(crate) fn done(&self) -> bool {
+        self.done
+    }
 }
 
 /// [`optimize_band`]'s loop from where `progress` stopped up to (not including) outer iteration
