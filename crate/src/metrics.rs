@@ -120,8 +120,8 @@ pub fn turning_angles(points: &[Vec2]) -> Vec<f64> {
 /// vertex of a finely sampled curve) the series `acos(1 − y) = √(2y) (1 + y/12 + 3y²/160 +
 /// 5y³/896 + 35y⁴/18432)` (next term below 1e-18 of it for `y ≤ 2⁻¹⁰`) replaces the library
 /// call: the same value to an ulp or two, from the same rounded `x`, so a rounding-noise turn
-/// still measures about what it did (0 where `x` rounds to 1, 2⁻²⁶ an ulp below) and counts as a
-/// turning vertex exactly where it did.
+/// still measures about what it did (0 where `x` rounds to 1, 2⁻²⁶ an ulp below, both far
+/// below [`TURN_EPS_RAD`]).
 ///
 /// # Units
 /// Radians.
@@ -152,11 +152,13 @@ pub fn polyline(points: &[Vec2], map: &CostMap) -> PathMetrics {
     shape(points, map, polyline_clearance_cells(map, points))
 }
 
-/// Heading changes at or below this count as going straight (rounding of collinear points).
+/// Heading changes at or below this count as going straight: the rounding of collinear points
+/// (`acos` of a dot product one unit in the last place below 1 is 1.5e-8 rad) stays far below it,
+/// and any turn a path really makes far above it.
 ///
 /// # Units
 /// Radians.
-pub const TURN_EPS_RAD: f64 = 1e-9;
+pub const TURN_EPS_RAD: f64 = 1e-6;
 
 /// [`polyline`] with the minimum clearance given by the caller (for callers that measure it
 /// another way).
@@ -317,6 +319,41 @@ mod tests {
     use super::*;
     use crate::grid::OccupancyGrid;
     use std::f64::consts::{FRAC_PI_4, PI};
+
+    #[test]
+    fn collinear_points_do_not_turn_whatever_their_rounding() {
+        // Points on lines of random slope, placed by floating-point arithmetic: their measured
+        // heading changes are rounding noise (some above the 1e-9 rad once used as the threshold),
+        // and none may count as a turning vertex; a real turn of 0.001° still does.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut noisy, mut worst) = (0, 0.0f64);
+        for _ in 0..2000 {
+            let p = Vec2::new(100.0 * next(), 100.0 * next());
+            let d = Vec2::new(next() - 0.5, next() - 0.5);
+            let mut at = 0.0;
+            let pts: Vec<Vec2> = (0..8)
+                .map(|_| {
+                    at += 0.3 + next();
+                    p + d * at
+                })
+                .collect();
+            let t = turns(&pts);
+            assert_eq!(t.turning_vertices, 0, "{pts:?}: {:?}", turning_angles(&pts));
+            let max = turning_angles(&pts).into_iter().fold(0.0, f64::max);
+            noisy += usize::from(max > 1e-9);
+            worst = worst.max(max);
+        }
+        assert!(noisy > 0 && worst < TURN_EPS_RAD / 10.0, "{noisy} noisy lines, worst {worst:e} rad");
+        let bend = 0.001f64.to_radians();
+        let pts = [Vec2::ZERO, Vec2::new(1.0, 0.0), Vec2::new(1.0 + bend.cos(), bend.sin())];
+        assert_eq!(turns(&pts).turning_vertices, 1);
+    }
 
     #[test]
     fn turning_angles_equal_glams_angle_to() {
