@@ -193,7 +193,13 @@ async function openRosMap(files) {
   }
   let next;
   try {
-    next = Session.fromRosMap(await yaml.text(), new Uint8Array(await pgmFile.arrayBuffer()));
+    // The ROS readers are in the simulation's module (loaded on demand, like the robot panel's):
+    // they hand over the map as .map text and its cell size.
+    const sim = await import('./robot/core.js');
+    await sim.loadSim();
+    const ros = sim.rosMapAsText(await yaml.text(), new Uint8Array(await pgmFile.arrayBuffer()));
+    next = Session.fromMapText(ros.text);
+    next.setResolution(ros.resolutionM);
   } catch (e) {
     setStatus(`${yaml.name}: ${e.message}. The previous map is kept.`, true);
     api.lastLoadError = `${yaml.name}: ${e.message}`;

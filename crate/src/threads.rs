@@ -4,14 +4,18 @@
 //! where a thread cannot be started; both get the same results, computed in turn. Only work that
 //! is large enough to pay for starting a thread (tens of microseconds) should come here.
 
-/// Runs `a` on this thread and `b` on another one (native builds), and returns both results. In
-/// the browser, or when no thread can be started, `b` runs after `a` on this thread. A panic in
-/// either is passed on to the caller.
+/// In the browser: `a`, then `b`, on this thread (see the native `join`).
+#[cfg(target_arch = "wasm32")]
 pub(crate) fn join<A, B: Send>(a: impl FnOnce() -> A, b: impl Fn() -> B + Sync) -> (A, B) {
-    if cfg!(target_arch = "wasm32") {
-        let ra = a();
-        return (ra, b());
-    }
+    let ra = a();
+    (ra, b())
+}
+
+/// Runs `a` on this thread and `b` on another one, and returns both results; when no thread can
+/// be started, `b` runs after `a` on this thread (as it always does in the browser). A panic in
+/// either is passed on to the caller.
+#[cfg(not(target_arch = "wasm32"))]
+pub(crate) fn join<A, B: Send>(a: impl FnOnce() -> A, b: impl Fn() -> B + Sync) -> (A, B) {
     std::thread::scope(|scope| match std::thread::Builder::new().spawn_scoped(scope, &b) {
         Ok(handle) => {
             let ra = a();

@@ -6,6 +6,8 @@
 
 export let SimSession;
 export let lastSimPanic;
+/** `rosMapAsText(yamlText, pgmBytes)` → `{text, resolutionM}`: the ROS map readers live here. */
+export let rosMapAsText;
 
 let ready = null;
 
@@ -15,6 +17,7 @@ export function loadSim() {
     await mod.default();
     SimSession = mod.SimSession;
     lastSimPanic = mod.last_panic_message;
+    rosMapAsText = mod.rosMapAsText;
   });
   return ready;
 }

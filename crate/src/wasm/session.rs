@@ -4,7 +4,7 @@ use super::results::{PlanResult, PlanView, ScenQuery};
 use super::{cells_of, js_err, now_micros, page_limits};
 use crate::geom::Cell;
 use crate::grid::{DEFAULT_RESOLUTION_M, GridFrame, OccupancyGrid, paint};
-use crate::io::{movingai, pgm, scenario, share};
+use crate::io::{movingai, scenario, share};
 use crate::plan::{PlanError, PlanOptions, Planner, PlannerConfig, Recording};
 use crate::present::{self, LIGHT_PALETTE, Palette};
 use crate::risk::Zone;
@@ -160,16 +160,6 @@ impl Session {
             ..Restored::default()
         };
         Ok(s)
-    }
-
-    /// Opens a ROS map_server map: the YAML text and the PGM image bytes it names. Unknown cells
-    /// count as obstacles; the cell size is the YAML's.
-    #[wasm_bindgen(js_name = fromRosMap)]
-    pub fn from_ros_map(yaml: &str, pgm_bytes: &[u8]) -> Result<Session, JsError> {
-        let meta = pgm::parse_map_yaml(yaml).map_err(js_err)?;
-        let ros = pgm::load_ros_map(&meta, pgm_bytes).map_err(js_err)?;
-        check_page_size(ros.grid.width(), ros.grid.height())?;
-        Session::with(ros.grid, ros.frame.resolution_m, PlannerConfig::default())
     }
 
     /// What the link or scenario this session was opened from placed: `{start, goals,

@@ -17,6 +17,27 @@ pub struct SimSession {
     sim: crate::sim::Simulation,
 }
 
+/// A ROS map_server map (the YAML text and the bytes of the PGM image it names) as MovingAI
+/// `.map` text and its cell size, `{text, resolutionM}`, for the planner's module to open
+/// (`Session.fromMapText`, then `setResolution`). Unknown cells count as obstacles. The readers
+/// live in this module, which the page loads on demand, so the planner's first-load module stays
+/// within its size budget.
+#[wasm_bindgen(js_name = rosMapAsText)]
+pub fn ros_map_as_text(yaml: &str, pgm_bytes: &[u8]) -> Result<JsValue, JsError> {
+    use crate::io::{movingai, pgm};
+    let meta = pgm::parse_map_yaml(yaml).map_err(js_err)?;
+    let ros = pgm::load_ros_map(&meta, pgm_bytes).map_err(js_err)?;
+    page_limits().check_size(ros.grid.width() as u64, ros.grid.height() as u64).map_err(js_err)?;
+    #[derive(Serialize)]
+    #[serde(rename_all = "camelCase")]
+    struct RosMapText {
+        text: String,
+        resolution_m: f64,
+    }
+    let out = RosMapText { text: movingai::write_map(&ros.grid), resolution_m: ros.frame.resolution_m };
+    serde_wasm_bindgen::to_value(&out).map_err(js_err)
+}
+
 /// Obstacles placed now appear this long after the current time.
 ///
 /// # Units
