@@ -508,13 +508,7 @@ mod tests {
     fn two_pass_minimum_equals_the_sorted_branch_and_bound() {
         // Random maps (blobs and walls), curve-like polylines (fine steps, wandering) and long
         // segments, and point sets: the same exact minimum, bit for bit.
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::prune::test_maps::unit_stream(0x2545_f491_4f6c_dd1du64);
         for round in 0..300 {
             let (w, h) = (2 + (next() * 60.0) as u32, 2 + (next() * 60.0) as u32);
             let density = [0.0, 0.01, 0.05, 0.3][round % 4];

@@ -325,13 +325,7 @@ mod tests {
         // Points on lines of random slope, placed by floating-point arithmetic: their measured
         // heading changes are rounding noise (some above the 1e-9 rad once used as the threshold),
         // and none may count as a turning vertex; a real turn of 0.001° still does.
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::prune::test_maps::unit_stream(0x2545_f491_4f6c_dd1du64);
         let (mut noisy, mut worst) = (0, 0.0f64);
         for _ in 0..2000 {
             let p = Vec2::new(100.0 * next(), 100.0 * next());
@@ -359,14 +353,8 @@ mod tests {
     fn turning_angles_equal_glams_angle_to() {
         // The heading change as first measured (glam's `angle_to`, a library acos): within a
         // few ulps everywhere, the rounding-noise turns of collinear points included (so they
-        // count as turning vertices exactly where they did).
-        let mut state = 0x5851_f42d_4c95_7f2du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        // fall on the same side of TURN_EPS_RAD).
+        let mut next = crate::prune::test_maps::unit_stream(0x5851_f42d_4c95_7f2du64);
         let mut worst_ulps = 0.0f64;
         for round in 0..20_000 {
             let scale = [1e-3, 1.0, 1e3][round % 3];

@@ -824,13 +824,7 @@ mod tests {
 
     #[test]
     fn sampling_equals_the_reference() {
-        let mut state = 0x1234_5678_9abc_def1u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::prune::test_maps::unit_stream(0x1234_5678_9abc_def1u64);
         for round in 0..60 {
             let n = 1 + (next() * 30.0) as usize;
             let mut pts: Vec<Point> = (0..n).map(|_| Point::new(next() * 5.0, next() * 5.0)).collect();
@@ -897,13 +891,7 @@ mod tests {
         // Corner-mode polygons (straight legs with transitions, tightened at random levels, some
         // corners sharp) far from the origin, as on a big map: the closed form on the straight
         // spans and the Newton steps on the bending ones agree with the reference to rounding.
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::prune::test_maps::unit_stream(0x9e37_79b9_7f4a_7c15u64);
         let mut worst = [0.0f64; 5];
         for round in 0..40 {
             let n = 2 + (next() * 25.0) as usize;

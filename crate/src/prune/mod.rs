@@ -206,6 +206,18 @@ pub(crate) mod test_maps {
         }
     }
 
+    /// A stream of numbers in [0, 1) from the same xorshift generator seeded with `seed`, for the
+    /// tests that draw real-valued cases.
+    pub fn unit_stream(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     /// A `w × h` map of square blobs over about `percent` % of it, with the risk zones of
     /// `inner`/`outer` cells (the outer zone costing the default k).
     pub fn blob_map(rng: &mut Rng, w: u32, h: u32, percent: u64, inner: f64, outer: f64) -> CostMap {
