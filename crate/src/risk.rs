@@ -423,6 +423,10 @@ pub struct CostMap {
     /// was built from, [`crate::distance::NO_OBSTACLE`] everywhere on a map without obstacles):
     /// the far field of the exact clearance queries of [`crate::clearance`].
     sq: Arc<Vec<u32>>,
+    /// No cell is blocked and none costs extra (a map without obstacles and zones): every
+    /// segment between cells on it is in sight and enters no cost, so the pruning's and the
+    /// metrics' cell walks need not run.
+    open: bool,
 }
 
 impl CostMap {
@@ -430,12 +434,13 @@ impl CostMap {
     pub fn uniform(grid: &OccupancyGrid) -> Self {
         let zone = grid.blocked().iter().map(|&b| if b { Zone::Obstacle } else { Zone::Free }).collect();
         let sq = DistanceField::compute(grid, GridFrame::new(1.0, grid.height())).squared_shared();
-        Self { width: grid.width(), height: grid.height(), zone, k: vec![0.0; grid.len()], sq }
+        let open = !grid.blocked().iter().any(|&b| b);
+        Self { width: grid.width(), height: grid.height(), zone, k: vec![0.0; grid.len()], sq, open }
     }
 
     /// The risk map of `grid` under `config`, with distances from `field` (computed for this grid).
     pub fn build(grid: &OccupancyGrid, field: &DistanceField, config: &RiskConfig) -> Result<Self, RiskError> {
-        let mut map = Self { width: 0, height: 0, zone: Vec::new(), k: Vec::new(), sq: Arc::default() };
+        let mut map = Self { width: 0, height: 0, zone: Vec::new(), k: Vec::new(), sq: Arc::default(), open: false };
         map.rebuild(grid, field, config)?;
         Ok(map)
     }
@@ -483,6 +488,8 @@ impl CostMap {
         self.k.resize(grid.len(), 0.0);
         // The distances are the field's own (shared, not copied).
         self.sq = field.squared_shared();
+        // Zones and costs surround obstacles: without one every cell is free at no cost.
+        self.open = !field.has_obstacles();
         let classify = |sq: u32| -> (Zone, f32) {
             if sq == 0 {
                 (Zone::Obstacle, 0.0)
@@ -595,7 +602,8 @@ impl CostMap {
         let blocked: Vec<bool> = zone.iter().map(|&z| z == Zone::Obstacle).collect();
         let sq =
             DistanceField::compute_from_blocked(width, height, &blocked, GridFrame::new(1.0, height)).squared_shared();
-        Self { width, height, zone, k, sq }
+        let open = zone.iter().all(|&z| z == Zone::Free) && k.iter().all(|&c| c == 0.0);
+        Self { width, height, zone, k, sq, open }
     }
 
     /// Squared distance from the centre of an on-map cell to the centre of the nearest obstacle
@@ -663,6 +671,12 @@ impl CostMap {
     /// Row-major extra costs.
     pub fn costs(&self) -> &[f32] {
         &self.k
+    }
+
+    /// True when no cell is blocked and none carries an extra cost (no obstacle, no zone): every
+    /// segment between two cells of the map is then in sight and enters no cost.
+    pub fn is_open(&self) -> bool {
+        self.open
     }
 
     /// True when no cell carries an extra cost (the map is uniform for the planners).

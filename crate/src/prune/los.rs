@@ -115,6 +115,11 @@ pub fn segment_cells(a: Cell, b: Cell) -> Vec<Cell> {
 /// assert!(line_of_sight(&map, Cell::new(0, 0), Cell::new(2, 0), CornerRule::NoCutting));
 /// ```
 pub fn line_of_sight(map: &CostMap, a: Cell, b: Cell, corner: CornerRule) -> bool {
+    // Every cell the walk looks at lies within the box of the two cells: on an open map there is
+    // nothing to find (pruning's first pass on a straight run looks at ever longer segments).
+    if map.is_open() && map.in_bounds(a) && map.in_bounds(b) {
+        return true;
+    }
     // The segment's midpoint, doubled: (a + b + 1) in each axis, in units of half cells. Unless
     // it is a cell corner, the cell (⌊x/2⌋, ⌊y/2⌋) is one the walk enters: its centre, or a point
     // of an edge the segment crosses (not along, since centres sit mid-cell). Most refused
@@ -146,6 +151,9 @@ fn line_of_sight_walk(map: &CostMap, a: Cell, b: Cell, corner: CornerRule) -> bo
 /// # Units
 /// Cells of path length.
 pub fn segment_risk_cost(map: &CostMap, a: Cell, b: Cell) -> f64 {
+    if map.is_open() {
+        return 0.0;
+    }
     let mut sum = 0.0;
     let mut first = true;
     traverse(
@@ -305,6 +313,42 @@ mod tests {
 
     fn map(picture: &str) -> CostMap {
         CostMap::uniform(&OccupancyGrid::from_picture(picture).unwrap())
+    }
+
+    #[test]
+    fn open_maps_answer_without_walking_as_the_walk_does() {
+        // Maps without obstacles (the risk map of such a grid has no zone either): every pair of
+        // cells on it is in sight under every corner rule and enters no cost, as the walks say.
+        let mut rng = crate::prune::test_maps::Rng(0x6a09_e667_f3bc_c909);
+        for _ in 0..40 {
+            let (w, h) = (1 + rng.below(40) as u32, 1 + rng.below(40) as u32);
+            let grid = OccupancyGrid::new(w, h).unwrap();
+            let field = crate::distance::DistanceField::compute(&grid, crate::grid::GridFrame::new(0.05, h));
+            let risk = CostMap::build(&grid, &field, &crate::risk::RiskConfig::default()).unwrap();
+            for m in [CostMap::uniform(&grid), risk] {
+                assert!(m.is_open());
+                for _ in 0..50 {
+                    let mut cell = || Cell::new(rng.below(w as u64) as i32, rng.below(h as u64) as i32);
+                    let (a, b) = (cell(), cell());
+                    for rule in [CornerRule::NoCutting, CornerRule::CutIfOneFree, CornerRule::Always] {
+                        assert!(line_of_sight(&m, a, b, rule) && line_of_sight_walk(&m, a, b, rule), "{a:?} {b:?}");
+                    }
+                    let mut walked = 0.0;
+                    traverse(
+                        a,
+                        b,
+                        |c| {
+                            walked += m.k(c);
+                            true
+                        },
+                        |_, _| true,
+                    );
+                    assert_eq!((segment_risk_cost(&m, a, b), walked), (0.0, 0.0));
+                }
+            }
+        }
+        // One obstacle anywhere and the walks run again.
+        assert!(!map("...\n.#.\n...\n").is_open());
     }
 
     #[test]
