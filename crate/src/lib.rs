@@ -29,6 +29,7 @@
 //! | [`present`] | what the page shows besides paths (risk curve, g along a path, zone colours) |
 //! | [`sim`] | the robot loop: sense, plan locally, act, replan; multi-goal missions |
 //! | [`error`] | the crate-wide [`Error`] for the CLI and the page |
+//! | `threads` | two halves of long work side by side on native builds, in turn in the browser |
 //! | `wasm` | the JavaScript boundary (wasm32 only) |
 //!
 //! # From a map drawn as text to a timed trajectory
