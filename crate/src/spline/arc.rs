@@ -5,9 +5,9 @@
 //! whatever the spacing of its control points) has the arc length `g(t)` of its cubic along that
 //! direction in closed form, and a sample's parameter is the root of that cubic. Any other span
 //! keeps a table of [`ARC_STEPS_PER_SPAN`] sub-intervals (half as many where its speed varies
-//! by less than a factor of 2) integrated by the five-point Gauss–Legendre rule, and a sample's parameter solves `s(u) = s` by Newton steps from a cubic
-//! Hermite guess (the table holds the speed at its nodes), the steps after the first integrating
-//! only the short stretch they move.
+//! by less than a factor of 2) integrated by the five-point Gauss–Legendre rule, and a sample's
+//! parameter solves `s(u) = s` by Newton steps from a cubic Hermite guess (the table holds the
+//! speed at its nodes), the steps after the first integrating only the short stretch they move.
 
 use super::{ARC_STEPS_PER_SPAN, BSpline, GL_W, GL_X, Sample, eval_in_span};
 use crate::geom::{Point, Vec2};
