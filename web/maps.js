@@ -199,7 +199,12 @@ async function openRosMap(files) {
     await sim.loadSim();
     const ros = sim.rosMapAsText(await yaml.text(), new Uint8Array(await pgmFile.arrayBuffer()));
     next = Session.fromMapText(ros.text);
-    next.setResolution(ros.resolutionM);
+    try {
+      next.setResolution(ros.resolutionM);
+    } catch (e) {
+      next.free();
+      throw e;
+    }
   } catch (e) {
     setStatus(`${yaml.name}: ${e.message}. The previous map is kept.`, true);
     api.lastLoadError = `${yaml.name}: ${e.message}`;
