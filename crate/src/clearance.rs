@@ -30,6 +30,11 @@ use crate::distance::ClearanceField;
 use crate::geom::{Cell, Point, Vec2};
 use crate::grid::GridFrame;
 use crate::risk::{CostMap, Zone};
+use crate::threads;
+
+/// Points from which [`ObstacleClearance::min_clearance_over_m`] takes two halves side by side
+/// (about 40 ns a point: a third of a millisecond).
+const PARALLEL_MIN_POINTS: usize = 8_192;
 
 /// Longest piece a polyline is cut into for the branch and bound of its minimum clearance: a
 /// piece's bound is within half its length (plus the bracket) of its true clearance.
@@ -458,9 +463,22 @@ impl ClearanceField for ObstacleClearance<'_> {
     /// [`min_clearance_of_points_cells`] of the points in grid coordinates, in metres: the same
     /// exact minimum as the generic branch and bound (scaling by the resolution keeps the order
     /// of the values), in one pass over the distance transform.
+    ///
+    /// A long curve's points (a maze's kilometre of spline samples) are taken in two halves side
+    /// by side ([`threads::join`]): a minimum is the same however the points are split.
     fn min_clearance_over_m(&self, points: &[Point]) -> f64 {
-        let grid: Vec<Vec2> = points.iter().map(|&p| self.frame.world_to_grid(p)).collect();
-        min_clearance_of_points_cells(self.map, &grid) * self.frame.resolution_m
+        let min_cells = |part: &[Point]| {
+            let grid: Vec<Vec2> = part.iter().map(|&p| self.frame.world_to_grid(p)).collect();
+            min_clearance_of_points_cells(self.map, &grid)
+        };
+        let cells = if points.len() < PARALLEL_MIN_POINTS {
+            min_cells(points)
+        } else {
+            let (a, b) = points.split_at(points.len() / 2);
+            let (ca, cb) = threads::join(|| min_cells(a), || min_cells(b));
+            ca.min(cb)
+        };
+        cells * self.frame.resolution_m
     }
 }
 
@@ -502,6 +520,40 @@ mod tests {
             }
         }
         best
+    }
+
+    #[test]
+    fn a_long_curve_taken_in_halves_has_the_minimum_of_the_whole() {
+        // More points than the split threshold, wandering over a map of scattered obstacles so
+        // that the nearest point falls in either half: the minimum is the oracle's, bit for bit.
+        let mut next = crate::prune::test_maps::unit_stream(0x6a09_e667_f3bc_c909u64);
+        for round in 0..6 {
+            let (w, h) = (120u32, 90u32);
+            let mut grid = OccupancyGrid::new(w, h).unwrap();
+            for y in 0..h as i32 {
+                for x in 0..w as i32 {
+                    if next() < 0.01 {
+                        grid.set_blocked(Cell::new(x, y), true);
+                    }
+                }
+            }
+            let map = CostMap::uniform(&grid);
+            let frame = GridFrame::new(0.05, h);
+            let mut p = Vec2::new(60.0, 45.0);
+            let mut heading = next() * std::f64::consts::TAU;
+            let mut pts = Vec::new();
+            for _ in 0..PARALLEL_MIN_POINTS + 3000 {
+                heading += (next() - 0.5) * 0.3;
+                p += Vec2::new(heading.cos(), heading.sin()) * 0.05;
+                p = Vec2::new(p.x.clamp(1.0, w as f64 - 1.0), p.y.clamp(1.0, h as f64 - 1.0));
+                pts.push(p);
+            }
+            let world: Vec<Point> = pts.iter().map(|q| frame.grid_to_world(q.x, q.y)).collect();
+            let got = ObstacleClearance { map: &map, frame }.min_clearance_over_m(&world);
+            let back: Vec<Vec2> = world.iter().map(|&q| frame.world_to_grid(q)).collect();
+            let want = min_over_sorted_pieces(&map, Pieces::Points(&back)) * frame.resolution_m;
+            assert_eq!(got.to_bits(), want.to_bits(), "round {round}: {got} vs {want}");
+        }
     }
 
     #[test]

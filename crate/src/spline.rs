@@ -913,6 +913,25 @@ mod tests {
     }
 
     #[test]
+    fn sampling_in_two_halves_equals_sampling_in_one() {
+        // A long corner-mode curve (a maze-like zigzag): its samples, split at different points,
+        // are the same, bit for bit, as in one run.
+        let mut next = crate::prune::test_maps::unit_stream(0x51ed_270b_4b6f_a3c1u64);
+        let wp: Vec<Point> =
+            (0..300).map(|i| Point::new(i as f64 * 0.3 + next() * 0.2, (i % 2) as f64 + next() * 0.2)).collect();
+        let level = vec![0u32; wp.len()];
+        let (ctrl, _) = control_polygon(&wp, &level, &SplineConfig::default());
+        let c = BSpline::clamped_uniform(&ctrl).unwrap();
+        let table = c.arc_table();
+        let one = c.samples_split(&table, 0.01, usize::MAX);
+        assert!(one.len() > 10_000, "{} samples: too short to split", one.len());
+        for parallel_min in [0, 1000, one.len() - 2] {
+            assert_eq!(c.samples_split(&table, 0.01, parallel_min), one, "split from {parallel_min}");
+        }
+        assert_eq!(c.sample_by_arc_length(0.01), one);
+    }
+
+    #[test]
     fn the_forward_span_walk_equals_the_search() {
         let pts: Vec<Point> = (0..12).map(|i| Point::new(i as f64, (i % 3) as f64)).collect();
         for c in [BSpline::clamped_uniform(&pts).unwrap(), BSpline::clamped_uniform(&pts[..3]).unwrap()] {

@@ -11,6 +11,11 @@
 
 use super::{ARC_STEPS_PER_SPAN, BSpline, GL_W, GL_X, Sample, eval_in_span};
 use crate::geom::{Point, Vec2};
+use crate::threads;
+
+/// Samples from which a curve is sampled in two halves side by side (see [`threads::join`]):
+/// a sample costs about a quarter of a microsecond, so this is a few milliseconds of work.
+const PARALLEL_MIN_SAMPLES: usize = 8_192;
 
 /// Three-point Gauss–Legendre rule on [-1, 1] (exact for degree 5): for the short stretches a
 /// Newton step moves, where it is exact to rounding.
@@ -372,6 +377,11 @@ impl BSpline {
 
     /// Samples at equal arc-length steps (see [`BSpline::sample_by_arc_length`]).
     pub(super) fn samples_from_table(&self, table: &ArcTable, spacing_m: f64) -> Vec<Sample> {
+        self.samples_split(table, spacing_m, PARALLEL_MIN_SAMPLES)
+    }
+
+    /// [`BSpline::samples_from_table`], in two halves side by side from `parallel_min` samples.
+    pub(super) fn samples_split(&self, table: &ArcTable, spacing_m: f64, parallel_min: usize) -> Vec<Sample> {
         let total = table.total();
         let sample = |poly: Option<&SpanPoly>, u: f64, s: f64| {
             let (v, pos, a) = match poly {
@@ -396,18 +406,32 @@ impl BSpline {
             return vec![sample(first, 0.0, 0.0)];
         }
         let count = (total / spacing_m).ceil().max(1.0) as usize;
-        let mut out = Vec::with_capacity(count + 1);
-        let mut idx = 0;
-        for i in 0..=count {
-            let s = total * i as f64 / count as f64;
-            // The first span whose end reaches s.
-            while idx + 1 < table.spans.len() && table.spans[idx].s_b < s {
-                idx += 1;
+        let at = |i: usize| total * i as f64 / count as f64;
+        // Samples `lo..hi` (of 0..=count): each depends on its own arc length alone, so any
+        // split gives the same samples, bit for bit.
+        let run = |lo: usize, hi: usize| {
+            let mut out = Vec::with_capacity(hi - lo);
+            let last = table.spans.len() - 1;
+            // The first span whose end reaches the first sample's arc length (ends never
+            // decrease), then walked forward.
+            let mut idx = table.spans[..last].partition_point(|sp| sp.s_b < at(lo));
+            for i in lo..hi {
+                let s = at(i);
+                while idx < last && table.spans[idx].s_b < s {
+                    idx += 1;
+                }
+                let span = &table.spans[idx];
+                let u = if i == count { 1.0 } else { table.invert(span, s) };
+                out.push(sample(Some(&span.poly), u, s));
             }
-            let span = &table.spans[idx];
-            let u = if i == count { 1.0 } else { table.invert(span, s) };
-            out.push(sample(Some(&span.poly), u, s));
+            out
+        };
+        if count < parallel_min {
+            return run(0, count + 1);
         }
+        let mid = (count + 1) / 2;
+        let (mut out, rest) = threads::join(|| run(0, mid), || run(mid, count + 1));
+        out.extend(rest);
         out
     }
 }
