@@ -429,7 +429,7 @@ impl BSpline {
         if count < parallel_min {
             return run(0, count + 1);
         }
-        let mid = (count + 1) / 2;
+        let mid = count.div_ceil(2);
         let (mut out, rest) = threads::join(|| run(0, mid), || run(mid, count + 1));
         out.extend(rest);
         out
