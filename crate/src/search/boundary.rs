@@ -12,6 +12,8 @@ use super::jump_table::JumpTable;
 use super::lines::Lines;
 use super::neighbours::corner_index;
 use crate::grid::{CornerRule, MOVES};
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// The stop layer of one map under one corner rule.
 pub(crate) struct Boundary {
@@ -92,6 +94,7 @@ impl Boundary {
             return b;
         }
         let table = &succ_table()[corner_index(corner)];
+        let mut memo = PatchMemo::default();
         for y in 0..h {
             for x in 0..w {
                 let i = (y * w + x) as usize;
@@ -101,10 +104,9 @@ impl Boundary {
                 let Some(patch) = patch_k(w, h, zones, k, x, y) else { continue };
                 b.mixed.set(y, x);
                 b.mixed_bits[i / 64] |= 1 << (i % 64);
-                let mut succ = [0u8; 9];
+                let succ = memo.successors(corner, masks[i], &patch);
                 let mut stop = 0u8;
-                for (d, s) in succ.iter_mut().enumerate() {
-                    *s = successors(corner, d, masks[i], &patch);
+                for (d, s) in succ.iter().enumerate() {
                     if d < 8 && *s & !table[d][255] != 0 {
                         stop |= 1 << d;
                     }
@@ -211,4 +213,98 @@ pub(crate) fn patch_k(w: i32, h: i32, zones: &[u8], k: &[f32], x: i32, y: i32) -
         }
     }
     mixed.then_some(patch)
+}
+
+/// The successors of every arrival direction of a patch (free-neighbour byte and the nine k
+/// values), remembered by the patch's exact bits: the local dominance test
+/// ([`super::forced::successors`], a small Dijkstra per direction) is a function of them alone,
+/// and a map repeats few patches. A 1024² maze whose every corridor cell lies in the outer zone
+/// has ~6·10⁵ mixed cells but a few hundred distinct patches; deciding each cell afresh took
+/// 1.7 s of a JPS plan there.
+#[derive(Default)]
+struct PatchMemo {
+    seen: HashMap<(u8, [u32; 9]), [u8; 9], BuildHasherDefault<PatchHasher>>,
+}
+
+impl PatchMemo {
+    fn successors(&mut self, corner: CornerRule, free: u8, patch: &[f64; 9]) -> [u8; 9] {
+        // The patch holds f32 values widened to f64, so their f32 bits are the whole key.
+        let key = (free, patch.map(|v| (v as f32).to_bits()));
+        *self.seen.entry(key).or_insert_with(|| std::array::from_fn(|d| successors(corner, d, free, patch)))
+    }
+}
+
+/// A multiply-rotate hash of the patch keys (SipHash's protection against chosen keys buys
+/// nothing here, and costs more than the lookups it guards).
+#[derive(Default)]
+struct PatchHasher(u64);
+
+impl Hasher for PatchHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+
+    fn write_u8(&mut self, v: u8) {
+        self.write_u64(v as u64);
+    }
+
+    fn write_u32(&mut self, v: u32) {
+        self.write_u64(v as u64);
+    }
+
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7cc1_b727_220a_95);
+    }
+
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::prune::test_maps::{Rng, blob_map};
+
+    #[test]
+    fn remembered_patches_decide_as_the_dominance_test_does() {
+        // Random maps with zones: every mixed cell's successors, as the layer stores them,
+        // against the local dominance test run on the cell's own patch.
+        let mut rng = Rng(0x0dd_ba11);
+        let mut checked = 0;
+        for round in 0..30 {
+            let (w, h) = (10 + rng.below(40) as u32, 10 + rng.below(40) as u32);
+            let (percent, inner, outer) = (5 + rng.below(25), rng.below(2) as f64, 1.0 + rng.below(4) as f64);
+            let map = blob_map(&mut rng, w, h, percent, inner, outer);
+            let prepared = crate::search::SearchMap::new(&map);
+            let (v, k) = (&prepared.view, &prepared.k);
+            for corner in [CornerRule::NoCutting, CornerRule::CutIfOneFree, CornerRule::Always] {
+                let b = Boundary::build(v.w, v.h, &v.zones, &v.masks, k, corner, true);
+                for y in 0..v.h {
+                    for x in 0..v.w {
+                        let i = (y * v.w + x) as usize;
+                        if v.zones[i] >= 2 {
+                            continue;
+                        }
+                        let Some(patch) = patch_k(v.w, v.h, &v.zones, k, x, y) else { continue };
+                        for d in 0..9 {
+                            assert_eq!(
+                                b.successors(i, d),
+                                successors(corner, d, v.masks[i], &patch),
+                                "round {round} cell ({x}, {y}) arrival {d}"
+                            );
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 5_000, "only {checked} mixed cells");
+    }
 }
