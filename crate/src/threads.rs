@@ -4,6 +4,10 @@
 //! where a thread cannot be started; both get the same results, computed in turn. Only work that
 //! is large enough to pay for starting a thread (tens of microseconds) should come here.
 
+/// True where [`join`] can run its two pieces of work side by side (native builds); work that only
+/// pays on two threads (a speculative half) is skipped where it is false.
+pub(crate) const PARALLEL: bool = !cfg!(target_arch = "wasm32");
+
 /// In the browser: `a`, then `b`, on this thread (see the native `join`).
 #[cfg(target_arch = "wasm32")]
 pub(crate) fn join<A, B: Send>(a: impl FnOnce() -> A, b: impl Fn() -> B + Sync) -> (A, B) {

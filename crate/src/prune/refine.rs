@@ -10,6 +10,7 @@ use crate::clearance::segment_keeps_clearance;
 use crate::geom::Cell;
 use crate::grid::CornerRule;
 use crate::risk::CostMap;
+use crate::threads;
 
 /// Shortens a pruned path by local moves of its interior vertices: each vertex may move to any
 /// free cell within `cfg.refine_radius_cells` (Chebyshev) whose centre sees both neighbours (same
@@ -22,90 +23,177 @@ use crate::risk::CostMap;
 /// the grid path, and a grid path often passes a few cells away from the corner the shortest path
 /// bends around.
 pub fn refine(map: &CostMap, points: &[Cell], corner: CornerRule, cfg: &PruneConfig) -> Vec<Cell> {
+    refine_split(map, points, corner, cfg, PARALLEL_MIN_VERTICES)
+}
+
+/// [`refine`], whose first pass splits paths from `parallel_min` interior vertices.
+fn refine_split(
+    map: &CostMap,
+    points: &[Cell],
+    corner: CornerRule,
+    cfg: &PruneConfig,
+    parallel_min: usize,
+) -> Vec<Cell> {
     let r = cfg.refine_radius_cells.min(MAX_REFINE_RADIUS_CELLS) as i32;
     let mut pts = points.to_vec();
     if r == 0 || pts.len() < 3 {
         return pts;
     }
-    let ok = |a: Cell, b: Cell| {
-        line_of_sight(map, a, b, corner)
-            && (cfg.min_clearance_cells <= 0.0 || segment_keeps_clearance(map, a, b, cfg.min_clearance_cells))
-    };
-    let dist = |a: Cell, b: Cell| ((a.x - b.x) as f64).hypot((a.y - b.y) as f64);
+    let mover = Mover { map, corner, cfg, r };
     // The outcome at a vertex depends only on it and its two neighbours, so a vertex whose
     // three cells are those it last stayed put with stays put again without a look: later
     // passes only look where something moved (the same passes, in the same order, as looking
     // everywhere, at the cost of the moves alone).
     let mut settled: Vec<Option<[Cell; 3]>> = vec![None; pts.len()];
-    // Each pass rewrites the path front to back into `out` (so a removal costs nothing): the
-    // vertex at `j` sees its predecessor as already moved in this pass, its successor as not
-    // yet, as when moving the vertices in place.
-    let (mut out, mut out_settled) = (Vec::with_capacity(pts.len()), Vec::with_capacity(pts.len()));
     // Bounded: every accepted move shortens the path by a positive amount on a finite lattice.
-    for _ in 0..10_000 {
-        let mut changed = false;
-        out.clear();
-        out_settled.clear();
-        out.push(pts[0]);
-        out_settled.push(None);
-        for j in 1..pts.len() - 1 {
-            let (prev, here, next) = (out[out.len() - 1], pts[j], pts[j + 1]);
-            if settled[j] == Some([prev, here, next]) {
-                out.push(here);
-                out_settled.push(settled[j]);
-                continue;
-            }
-            // With keep_outer_cost no move may raise the risk cost (length + Σ k) of the path.
-            let old_cost =
-                if cfg.keep_outer_cost { segment_cost(map, prev, here) + segment_cost(map, here, next) } else { 0.0 };
-            let affordable = |a: Cell, b: Cell, c: Option<Cell>| {
-                !cfg.keep_outer_cost
-                    || match c {
-                        None => segment_cost(map, a, b),
-                        Some(c) => segment_cost(map, a, c) + segment_cost(map, c, b),
-                    } <= old_cost + COST_TOL
-            };
-            if ok(prev, next) && affordable(prev, next, None) {
-                changed = true;
-                continue;
-            }
-            let mut best = (dist(prev, here) + dist(here, next), here);
-            for dy in -r..=r {
-                for dx in -r..=r {
-                    let c = here.offset(dx, dy);
-                    // Most candidates are no shorter: the square roots tell without the two
-                    // (costlier) hypot calls whose sum decides (see `surely_no_shorter`).
-                    if surely_no_shorter(prev, c, next, best.0 - 1e-9) {
-                        continue;
-                    }
-                    let len = dist(prev, c) + dist(c, next);
-                    if len >= best.0 - 1e-9 || map.is_blocked(c) || !ok(prev, c) || !ok(c, next) {
-                        continue;
-                    }
-                    if !affordable(prev, next, Some(c)) {
-                        continue;
-                    }
-                    best = (len, c);
-                }
-            }
-            if best.1 != here {
-                changed = true;
-                out.push(best.1);
-                out_settled.push(None);
-            } else {
-                out.push(here);
-                out_settled.push(Some([prev, here, next]));
-            }
-        }
+    for round in 0..10_000 {
+        let (out, out_settled, changed) =
+            if round == 0 { mover.first_pass(&pts, parallel_min) } else { mover.pass(&pts, &settled, 1, pts[0]) };
+        let mut out = out;
+        let mut out_settled = out_settled;
+        out.insert(0, pts[0]);
+        out_settled.insert(0, None);
         out.push(pts[pts.len() - 1]);
         out_settled.push(None);
-        std::mem::swap(&mut pts, &mut out);
-        std::mem::swap(&mut settled, &mut out_settled);
+        pts = out;
+        settled = out_settled;
         if !changed || pts.len() < 3 {
             break;
         }
     }
     pts
+}
+
+/// Interior vertices from which [`Mover::first_pass`] looks at the second half on another
+/// thread (about 3 µs a vertex on a maze: a few milliseconds).
+const PARALLEL_MIN_VERTICES: usize = 2048;
+
+/// The local move of [`refine`] at one vertex, and passes of it over the path.
+struct Mover<'a> {
+    map: &'a CostMap,
+    corner: CornerRule,
+    cfg: &'a PruneConfig,
+    r: i32,
+}
+
+impl Mover<'_> {
+    fn ok(&self, a: Cell, b: Cell) -> bool {
+        line_of_sight(self.map, a, b, self.corner)
+            && (self.cfg.min_clearance_cells <= 0.0
+                || segment_keeps_clearance(self.map, a, b, self.cfg.min_clearance_cells))
+    }
+
+    /// What becomes of `here` between `prev` (already decided in this pass) and `next` (not
+    /// yet): `None` when it is dropped (its neighbours see each other), else where it goes
+    /// (`here` itself when nothing shorter is allowed).
+    fn decide(&self, prev: Cell, here: Cell, next: Cell) -> Option<Cell> {
+        let (map, cfg) = (self.map, self.cfg);
+        let dist = |a: Cell, b: Cell| ((a.x - b.x) as f64).hypot((a.y - b.y) as f64);
+        // With keep_outer_cost no move may raise the risk cost (length + Σ k) of the path.
+        let old_cost =
+            if cfg.keep_outer_cost { segment_cost(map, prev, here) + segment_cost(map, here, next) } else { 0.0 };
+        let affordable = |a: Cell, b: Cell, c: Option<Cell>| {
+            !cfg.keep_outer_cost
+                || match c {
+                    None => segment_cost(map, a, b),
+                    Some(c) => segment_cost(map, a, c) + segment_cost(map, c, b),
+                } <= old_cost + COST_TOL
+        };
+        if self.ok(prev, next) && affordable(prev, next, None) {
+            return None;
+        }
+        let r = self.r;
+        let mut best = (dist(prev, here) + dist(here, next), here);
+        for dy in -r..=r {
+            for dx in -r..=r {
+                let c = here.offset(dx, dy);
+                // Most candidates are no shorter: the square roots tell without the two
+                // (costlier) hypot calls whose sum decides (see `surely_no_shorter`).
+                if surely_no_shorter(prev, c, next, best.0 - 1e-9) {
+                    continue;
+                }
+                let len = dist(prev, c) + dist(c, next);
+                if len >= best.0 - 1e-9 || map.is_blocked(c) || !self.ok(prev, c) || !self.ok(c, next) {
+                    continue;
+                }
+                if !affordable(prev, next, Some(c)) {
+                    continue;
+                }
+                best = (len, c);
+            }
+        }
+        Some(best.1)
+    }
+
+    /// One pass over the interior vertices `from..pts.len() − 1`, front to back, the vertex
+    /// before `from` being `prev`: the kept vertices (ends left out), whether each stayed put
+    /// with its three cells, and whether anything changed. Each vertex sees its predecessor as
+    /// already moved in this pass and its successor as not yet, as when moving them in place;
+    /// writing into a new list makes a removal cost nothing.
+    #[allow(clippy::type_complexity)] // the pass's three outputs, named in the doc
+    fn pass(
+        &self,
+        pts: &[Cell],
+        settled: &[Option<[Cell; 3]>],
+        from: usize,
+        prev: Cell,
+    ) -> (Vec<Cell>, Vec<Option<[Cell; 3]>>, bool) {
+        let n = pts.len();
+        let mut out = Vec::with_capacity(n - from);
+        let mut out_settled = Vec::with_capacity(n - from);
+        let mut changed = false;
+        let mut prev = prev;
+        for j in from..n - 1 {
+            let (here, next) = (pts[j], pts[j + 1]);
+            if settled[j] == Some([prev, here, next]) {
+                out.push(here);
+                out_settled.push(settled[j]);
+                prev = here;
+                continue;
+            }
+            match self.decide(prev, here, next) {
+                None => changed = true,
+                Some(to) if to != here => {
+                    changed = true;
+                    out.push(to);
+                    out_settled.push(None);
+                    prev = to;
+                }
+                Some(_) => {
+                    out.push(here);
+                    out_settled.push(Some([prev, here, next]));
+                    prev = here;
+                }
+            }
+        }
+        (out, out_settled, changed)
+    }
+
+    /// The first pass (nothing settled yet), the same as [`Mover::pass`] from vertex 1. On a long
+    /// path its second half is looked at on another thread at once, as if the vertex before it
+    /// stayed put (what most vertices do); when the first half ends otherwise, the second half
+    /// is looked at again from what the first one left, so the result is always the serial one.
+    #[allow(clippy::type_complexity)] // as `pass`
+    fn first_pass(&self, pts: &[Cell], parallel_min: usize) -> (Vec<Cell>, Vec<Option<[Cell; 3]>>, bool) {
+        let settled = vec![None; pts.len()];
+        let n = pts.len();
+        if !threads::PARALLEL || n - 2 < parallel_min.max(2) {
+            return self.pass(pts, &settled, 1, pts[0]);
+        }
+        let mid = n / 2;
+        // The first half: vertices 1..mid, against a copy of the path cut after vertex mid (its
+        // successor there is pts[mid], not yet moved, as in the serial pass).
+        let ((mut out, mut out_settled, changed), guess) = threads::join(
+            || self.pass(&pts[..=mid], &settled[..=mid], 1, pts[0]),
+            || self.pass(pts, &settled, mid, pts[mid - 1]),
+        );
+        let before_mid = out.last().copied().unwrap_or(pts[0]);
+        let (rest, rest_settled, rest_changed) =
+            if before_mid == pts[mid - 1] { guess } else { self.pass(pts, &settled, mid, before_mid) };
+        out.extend(rest);
+        out_settled.extend(rest_settled);
+        (out, out_settled, changed || rest_changed)
+    }
 }
 
 /// True when the path `a → c → b` through cell centres is certainly at least `limit` long by
@@ -206,6 +294,63 @@ mod tests {
             }
         }
         assert!(decided > 10_000);
+    }
+
+    #[test]
+    fn paths_refined_with_a_speculative_second_half_equal_the_reference() {
+        // Long paths whose first pass looks at its second half on another thread, split at
+        // different lengths: from the paper's kept points (most vertices stay put, so the guess
+        // often holds) and from the whole grid path (they move, so it often does not).
+        use crate::distance::DistanceField;
+        use crate::grid::{GridFrame, OccupancyGrid};
+        use crate::risk::{RiskConfig, Width};
+        use crate::search::{SearchConfig, find_path};
+        let mut rng = Rng(0xbead_5eed);
+        let mut long = 0;
+        for round in 0..8 {
+            // A serpentine: walls every 7 rows, open at alternate ends, with scattered posts, so
+            // the path is long and bends.
+            let (w, h) = (160usize, 160usize);
+            let mut blocked = vec![false; w * h];
+            for y in (7..h - 1).step_by(7) {
+                let gap_left = (y / 7) % 2 == 0;
+                for x in 0..w {
+                    if (gap_left && x > 8) || (!gap_left && x + 9 < w) {
+                        blocked[y * w + x] = true;
+                    }
+                }
+            }
+            for _ in 0..150 {
+                let (x, y) = (rng.below(w as u64) as usize, rng.below(h as u64) as usize);
+                blocked[y * w + x] = true;
+            }
+            let grid = OccupancyGrid::from_blocked(w as u32, h as u32, blocked).unwrap();
+            let field = DistanceField::compute(&grid, GridFrame::new(1.0, h as u32));
+            let (inner, outer) = (rng.below(2) as f64, 1.0 + rng.below(2) as f64);
+            let risk = RiskConfig {
+                inner_width: Width::cells(inner),
+                outer_width: Width::cells(outer),
+                ..RiskConfig::default()
+            };
+            let map = CostMap::build(&grid, &field, &risk).unwrap();
+            let (Some(a), Some(b)) = (map.nearest_free(Cell::new(0, 0)), map.nearest_free(Cell::new(0, h as i32 - 1)))
+            else {
+                continue;
+            };
+            let Ok(found) = find_path(&map, a, b, &SearchConfig::default()) else { continue };
+            let path = found.path.cells;
+            let cfg = PruneConfig { keep_outer_cost: round % 2 == 0, ..PruneConfig::default() };
+            let corner = CornerRule::NoCutting;
+            let kept: Vec<Cell> = los::prune(&map, &path, corner, &cfg).into_iter().map(|i| path[i]).collect();
+            for input in [kept, path.clone()] {
+                let want = refine_reference(&map, &input, corner, &cfg);
+                for parallel_min in [2, 50, input.len() / 3] {
+                    assert_eq!(refine_split(&map, &input, corner, &cfg, parallel_min), want, "round {round}");
+                }
+                long += 1;
+            }
+        }
+        assert!(long >= 6, "only {long} inputs were refined");
     }
 
     #[test]
