@@ -642,3 +642,25 @@ fn plan_says_when_the_teb_covers_a_leg_only_to_its_horizon() {
     let whole = run("0", false);
     assert!(!whole.contains("over the first"), "{whole}");
 }
+
+#[test]
+fn bench_plan_runs_the_chosen_search_and_refuses_an_unknown_one() {
+    // The same small maze planned with A* and with risk-aware JPS: both rows come out, with the
+    // same path length in cells (both searches are optimal on the risk map).
+    let rows: Vec<String> = ["astar", "jps"]
+        .iter()
+        .map(|algo| {
+            let out = amrplan()
+                .args(["bench", "plan", "--sizes", "64", "--kinds", "maze", "--reps", "1", "--algo", algo])
+                .output()
+                .expect("run amrplan");
+            assert!(out.status.success(), "{algo}: {}", String::from_utf8_lossy(&out.stderr));
+            let text = String::from_utf8_lossy(&out.stdout).into_owned();
+            text.lines().find(|l| l.starts_with("| maze 64²")).unwrap_or_else(|| panic!("{algo}: {text}")).to_string()
+        })
+        .collect();
+    let path_cells = |row: &str| row.split('|').nth(3).map(|c| c.trim().to_string());
+    assert_eq!(path_cells(&rows[0]), path_cells(&rows[1]), "{rows:?}");
+    let err = run_err(&["bench", "plan", "--sizes", "64", "--algo", "dijkstar"]);
+    assert!(err.contains("--algo") && err.contains("dijkstra") && err.contains("jps"), "{err}");
+}

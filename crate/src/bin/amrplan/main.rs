@@ -53,7 +53,7 @@ USAGE:
     amrplan bench prune --map FILE.map --scen FILE.scen [--corridor CELLS] [--reps R]
                         (corner pulling off vs on, same queries, same process)
     amrplan bench teb [--json] [--runs N]
-    amrplan bench plan [--sizes 256,1024,4096] [--kinds open,random,maze] [--reps R]   (every stage, peak memory)
+    amrplan bench plan [--sizes 256,1024,4096] [--kinds open,random,maze] [--reps R] [--algo A]   (every stage, peak memory)
     amrplan help
 
 Named values are the names the JSON settings use. A .yaml map is a ROS map_server map (its PGM

@@ -22,13 +22,14 @@ use std::time::Instant;
 /// `amrplan bench plan --help`.
 pub const HELP: &str = "\
 amrplan bench plan [--sizes 256,1024,4096] [--kinds open,random,maze] [--reps R] [--seed S]
-                   [--baseline-samples K]
+                   [--baseline-samples K] [--algo astar|jps|...]
 
 Plans corner to corner on generated maps (open: no obstacle; random: square blobs over about
 10 % of the map; maze: 6-cell corridors between 2-cell walls) with the default settings and
 prints each stage's time in ms (fastest of R runs, default 3), the peak resident memory (VmHWM)
 while the map was planned and that peak per cell, and the old ring-search clearance of the
-spline samples, timed on K of them (default 20) and scaled to all.";
+spline samples, timed on K of them (default 20) and scaled to all. --algo picks the search
+(default astar, the pipeline's; the names of `plan --algo`).";
 
 /// Largest side accepted by `--sizes` (the library's map limit).
 const MAX_SIDE: u32 = 8192;
@@ -39,7 +40,11 @@ pub fn run(argv: &[String]) -> Result<(), String> {
         outln!("{HELP}");
         return Ok(());
     }
-    let args = Args::parse(argv, &["sizes", "kinds", "reps", "seed", "baseline-samples"], &[])?;
+    let args = Args::parse(argv, &["sizes", "kinds", "reps", "seed", "baseline-samples", "algo"], &[])?;
+    let mut cfg = PlannerConfig::default();
+    if let Some(a) = args.choice("algo")? {
+        cfg.search.algorithm = a;
+    }
     let reps: usize = args.number("reps", 3)?;
     if !(1..=100).contains(&reps) {
         return Err(format!("--reps {reps}: give 1 to 100 runs"));
@@ -70,7 +75,7 @@ pub fn run(argv: &[String]) -> Result<(), String> {
         for &kind in &kinds {
             let peak_reset = reset_peak();
             let grid = generate(kind, size, seed).map_err(|e| e.to_string())?;
-            let row = bench_one(&grid, reps, baseline_samples)?;
+            let row = bench_one(&grid, &cfg, reps, baseline_samples)?;
             let peak = peak_bytes();
             let cells = grid.len() as f64;
             outln!(
@@ -105,9 +110,8 @@ struct Row {
     baseline_ms: Option<f64>,
 }
 
-fn bench_one(grid: &OccupancyGrid, reps: usize, baseline_samples: usize) -> Result<Row, String> {
+fn bench_one(grid: &OccupancyGrid, cfg: &PlannerConfig, reps: usize, baseline_samples: usize) -> Result<Row, String> {
     let frame = GridFrame::new(0.05, grid.height());
-    let cfg = PlannerConfig::default();
     let t0 = Instant::now();
     let mut clock = move || t0.elapsed().as_secs_f64() * 1e6;
     let mut best = [f64::INFINITY; 6];
