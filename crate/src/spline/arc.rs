@@ -17,6 +17,10 @@ use crate::threads;
 /// a sample costs about a quarter of a microsecond, so this is a few milliseconds of work.
 const PARALLEL_MIN_SAMPLES: usize = 8_192;
 
+/// Knot spans from which a curve's arc-length table is built in two halves side by side (about
+/// half a microsecond a span: a millisecond of work).
+const PARALLEL_MIN_SPANS: usize = 2_048;
+
 /// Three-point Gauss–Legendre rule on [-1, 1] (exact for degree 5): for the short stretches a
 /// Newton step moves, where it is exact to rounding.
 const GL3_X: [f64; 3] = [0.0, -0.774_596_669_241_483_4, 0.774_596_669_241_483_4];
@@ -333,10 +337,40 @@ impl BSpline {
     /// closed form, bending ones by [`ARC_STEPS_PER_SPAN`] (or [`COARSE_STEPS`]) Gauss–Legendre
     /// sub-intervals.
     pub(super) fn arc_table(&self) -> ArcTable {
+        self.arc_table_split(PARALLEL_MIN_SPANS)
+    }
+
+    /// [`BSpline::arc_table`], in two halves of the knot spans side by side from `parallel_min`
+    /// spans: the second half's arc lengths are measured from its own start and then offset by
+    /// the first half's total (the same table up to the rounding of that one addition, and the
+    /// same in the browser, which builds the two halves in turn).
+    pub(super) fn arc_table_split(&self, parallel_min: usize) -> ArcTable {
         let n = self.control.len();
-        let mut table = ArcTable { spans: Vec::with_capacity(n.saturating_sub(self.degree)), nodes: Vec::new() };
+        let spans = n.saturating_sub(self.degree);
+        if spans < parallel_min.max(2) {
+            return self.arc_table_of(self.degree..n);
+        }
+        let mid = self.degree + spans / 2;
+        let (mut table, rest) = threads::join(|| self.arc_table_of(self.degree..mid), || self.arc_table_of(mid..n));
+        let (offset, first) = (table.total(), table.nodes.len());
+        table.spans.extend(rest.spans.into_iter().map(|mut sp| {
+            sp.s_a += offset;
+            sp.s_b += offset;
+            if let Shape::Curve { first: f, steps } = sp.shape {
+                sp.shape = Shape::Curve { first: f + first, steps };
+            }
+            sp
+        }));
+        table.nodes.extend(rest.nodes.into_iter().map(|(u, s, v)| (u, s + offset, v)));
+        table
+    }
+
+    /// The table of the knot spans `ks` (span k = [knots[k], knots[k + 1]]), arc length from
+    /// the first one's start.
+    fn arc_table_of(&self, ks: std::ops::Range<usize>) -> ArcTable {
+        let mut table = ArcTable { spans: Vec::with_capacity(ks.len()), nodes: Vec::new() };
         let mut s = 0.0;
-        for k in self.degree..n {
+        for k in ks {
             let (a, b) = (self.knots[k], self.knots[k + 1]);
             if b <= a {
                 continue;
@@ -433,5 +467,42 @@ impl BSpline {
         let (mut out, rest) = threads::join(|| run(0, mid), || run(mid, count + 1));
         out.extend(rest);
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{SplineConfig, control_polygon};
+    use super::*;
+
+    #[test]
+    fn an_arc_table_built_in_halves_agrees_with_one_built_whole() {
+        // A long corner-mode curve: split at different spans, the same spans and nodes, arc
+        // lengths equal to the rounding of the one offset, and samples within that of each other.
+        let mut next = crate::prune::test_maps::unit_stream(0x3c6e_f372_fe94_f82bu64);
+        let wp: Vec<Point> =
+            (0..400).map(|i| Point::new(i as f64 * 0.4 + next() * 0.3, (i % 3) as f64 * 0.7 + next() * 0.3)).collect();
+        let (ctrl, _) = control_polygon(&wp, &vec![0u32; wp.len()], &SplineConfig::default());
+        let c = BSpline::clamped_uniform(&ctrl).unwrap();
+        let whole = c.arc_table_split(usize::MAX);
+        let whole_samples = c.samples_split(&whole, 0.01, usize::MAX);
+        for parallel_min in [2, 100, ctrl.len() - 4] {
+            let split = c.arc_table_split(parallel_min);
+            assert_eq!(split.spans.len(), whole.spans.len());
+            assert_eq!(split.nodes.len(), whole.nodes.len());
+            let tol = 1e-12 * whole.total();
+            for (a, b) in split.spans.iter().zip(&whole.spans) {
+                assert_eq!((a.u_a, a.u_b), (b.u_a, b.u_b));
+                assert!((a.s_a - b.s_a).abs() <= tol && (a.s_b - b.s_b).abs() <= tol, "split from {parallel_min}");
+            }
+            for (a, b) in split.nodes.iter().zip(&whole.nodes) {
+                assert!(a.0 == b.0 && a.2 == b.2 && (a.1 - b.1).abs() <= tol, "split from {parallel_min}");
+            }
+            let samples = c.samples_split(&split, 0.01, usize::MAX);
+            assert_eq!(samples.len(), whole_samples.len());
+            for (a, b) in samples.iter().zip(&whole_samples) {
+                assert!(a.pos.distance(b.pos) <= 1e-9 && (a.s_m - b.s_m).abs() <= tol, "split from {parallel_min}");
+            }
+        }
     }
 }
