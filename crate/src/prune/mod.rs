@@ -241,6 +241,32 @@ pub(crate) mod test_maps {
         CostMap::build(&grid, &field, &cfg).unwrap()
     }
 
+    /// A `w × h` serpentine: walls every 7 rows, open at alternate ends, with 150 scattered
+    /// posts, and random zones (inner 0–1, outer 1–2 cells), so that a path from the top-left to
+    /// the bottom-left corner is long and bends.
+    pub fn serpentine_map(rng: &mut Rng, w: u32, h: u32) -> CostMap {
+        let (wu, hu) = (w as usize, h as usize);
+        let mut blocked = vec![false; wu * hu];
+        for y in (7..hu - 1).step_by(7) {
+            let gap_left = (y / 7) % 2 == 0;
+            for x in 0..wu {
+                if (gap_left && x > 8) || (!gap_left && x + 9 < wu) {
+                    blocked[y * wu + x] = true;
+                }
+            }
+        }
+        for _ in 0..150 {
+            let (x, y) = (rng.below(w as u64) as usize, rng.below(h as u64) as usize);
+            blocked[y * wu + x] = true;
+        }
+        let grid = OccupancyGrid::from_blocked(w, h, blocked).unwrap();
+        let field = DistanceField::compute(&grid, GridFrame::new(1.0, h));
+        let (inner, outer) = (rng.below(2) as f64, 1.0 + rng.below(2) as f64);
+        let cfg =
+            RiskConfig { inner_width: Width::cells(inner), outer_width: Width::cells(outer), ..RiskConfig::default() };
+        CostMap::build(&grid, &field, &cfg).unwrap()
+    }
+
     /// The risk-aware A* path between two random free cells, when there is one.
     pub fn random_path(rng: &mut Rng, map: &CostMap) -> Option<Vec<Cell>> {
         let mut pick = || {

@@ -301,38 +301,13 @@ mod tests {
         // Long paths whose first pass looks at its second half on another thread, split at
         // different lengths: from the paper's kept points (most vertices stay put, so the guess
         // often holds) and from the whole grid path (they move, so it often does not).
-        use crate::distance::DistanceField;
-        use crate::grid::{GridFrame, OccupancyGrid};
-        use crate::risk::{RiskConfig, Width};
+        use crate::prune::test_maps::serpentine_map;
         use crate::search::{SearchConfig, find_path};
         let mut rng = Rng(0xbead_5eed);
         let mut long = 0;
         for round in 0..8 {
-            // A serpentine: walls every 7 rows, open at alternate ends, with scattered posts, so
-            // the path is long and bends.
-            let (w, h) = (160usize, 160usize);
-            let mut blocked = vec![false; w * h];
-            for y in (7..h - 1).step_by(7) {
-                let gap_left = (y / 7) % 2 == 0;
-                for x in 0..w {
-                    if (gap_left && x > 8) || (!gap_left && x + 9 < w) {
-                        blocked[y * w + x] = true;
-                    }
-                }
-            }
-            for _ in 0..150 {
-                let (x, y) = (rng.below(w as u64) as usize, rng.below(h as u64) as usize);
-                blocked[y * w + x] = true;
-            }
-            let grid = OccupancyGrid::from_blocked(w as u32, h as u32, blocked).unwrap();
-            let field = DistanceField::compute(&grid, GridFrame::new(1.0, h as u32));
-            let (inner, outer) = (rng.below(2) as f64, 1.0 + rng.below(2) as f64);
-            let risk = RiskConfig {
-                inner_width: Width::cells(inner),
-                outer_width: Width::cells(outer),
-                ..RiskConfig::default()
-            };
-            let map = CostMap::build(&grid, &field, &risk).unwrap();
+            let (w, h) = (160u32, 160u32);
+            let map = serpentine_map(&mut rng, w, h);
             let (Some(a), Some(b)) = (map.nearest_free(Cell::new(0, 0)), map.nearest_free(Cell::new(0, h as i32 - 1)))
             else {
                 continue;

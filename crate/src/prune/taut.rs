@@ -213,7 +213,8 @@ pub fn path_risk_cost(map: &CostMap, points: &[Vec2]) -> f64 {
 ///
 /// A route whose corridor holds at most [`MAX_CANDIDATES`] nodes is searched whole. A longer
 /// one is pulled in pieces of about [`PIECE_NODES`] nodes, whose boundaries are decided
-/// in one pass while the corners are collected, then once more around each boundary, in a
+/// in one pass while the corners are collected (from [`SPLIT_SWEEP_VERTICES`] vertices, in two
+/// halves cut at the middle vertex, side by side), then once more around each boundary, in a
 /// window from three quarters into the piece before it to a quarter into the piece after it,
 /// so that no first-pass boundary (a vertex of the input, not pulled) stays where it was when
 /// pulling it shortens the path.
@@ -232,9 +233,21 @@ pub fn pull(map: &CostMap, cells: &[Cell], cfg: &PruneConfig) -> Vec<Vec2> {
         take_better(map, &route, &nodes, cfg, &mut out);
         return out;
     }
-    // First pass: the pieces are decided in one sequential sweep (the corner collection marks
-    // grid points as it goes), then searched independently, on two threads on native builds.
-    let pieces = pieces_of(map, &route, r, &mut seen);
+    // First pass: the pieces are decided in a sequential sweep (the corner collection marks
+    // grid points as it goes), then searched independently, on two threads on native builds. A
+    // long route is swept in two halves cut at its middle vertex, side by side: the cut is one
+    // more first-pass boundary, pulled again in its window like the others.
+    let pieces = if route.len() >= SPLIT_SWEEP_VERTICES {
+        let mid = route.len() / 2;
+        let (mut left, right) = threads::join(
+            || pieces_of(map, &route[..=mid], r, &mut seen),
+            || pieces_of(map, &route[mid..], r, &mut SeenPoints::new(map)),
+        );
+        left.extend(right.into_iter().map(|p| Piece { from: p.from + mid, to: p.to + mid, ..p }));
+        left
+    } else {
+        pieces_of(map, &route, r, &mut seen)
+    };
     let pulled = threads::map_halves(
         &pieces,
         || (),
@@ -289,6 +302,10 @@ pub fn pull(map: &CostMap, cells: &[Cell], cfg: &PruneConfig) -> Vec<Vec2> {
 /// them, so the whole pass is linear in this; smaller pieces leave more first-pass boundaries
 /// for the second pass to pull.
 pub const PIECE_NODES: usize = 64;
+
+/// Route vertices from which [`pull`]'s first pass sweeps the route in two halves (a route this
+/// long has many pieces, so one more boundary changes little).
+const SPLIT_SWEEP_VERTICES: usize = 1024;
 
 /// One piece of [`pull`]'s first pass: the route's vertices `from..=to` and the corridor's
 /// corners around them.
@@ -946,6 +963,45 @@ mod tests {
             shorter += usize::from(want.is_some_and(|p| polyline_length(&p) < polyline_length(&route) - 1e-9));
         }
         assert!(shorter > 20, "only {shorter} searches found a shorter path");
+    }
+
+    /// Routes long enough for the first pass to sweep them in two halves (serpentines, every
+    /// grid-path cell a vertex): the guarantees hold and the result stays near the whole-corridor
+    /// reference.
+    #[test]
+    fn routes_swept_in_two_halves_keep_the_guarantees() {
+        use crate::prune::test_maps::{Rng, serpentine_map};
+        use crate::search::{SearchConfig, find_path};
+        let mut rng = Rng(0x5e7e_4a11);
+        let (mut long, mut worst) = (0, 1.0f64);
+        for round in 0..8 {
+            let map = serpentine_map(&mut rng, 160, 160);
+            let (Some(a), Some(b)) = (map.nearest_free(Cell::new(0, 0)), map.nearest_free(Cell::new(0, 159))) else {
+                continue;
+            };
+            let Ok(found) = find_path(&map, a, b, &SearchConfig::default()) else { continue };
+            let cells = found.path.cells;
+            if cells.len() < SPLIT_SWEEP_VERTICES {
+                continue;
+            }
+            long += 1;
+            let cfg = PruneConfig { keep_outer_cost: round % 2 == 0, ..PruneConfig::default() };
+            let route: Vec<Vec2> = cells.iter().map(|&c| cell_point(c)).collect();
+            let got = pull(&map, &cells, &cfg);
+            assert_eq!((got[0], got[got.len() - 1]), (route[0], route[route.len() - 1]), "round {round}");
+            for w in got.windows(2) {
+                let kept = route.windows(2).any(|v| v == w);
+                assert!(kept || segment_clear(&map, w[0], w[1]), "round {round}: {} → {}", w[0], w[1]);
+            }
+            let (len, old_len) = (polyline_length(&got), polyline_length(&route));
+            assert!(len < old_len - 1.0, "round {round}: {len} vs {old_len}: nothing pulled");
+            if cfg.keep_outer_cost {
+                assert!(path_risk_cost(&map, &got) <= path_risk_cost(&map, &route) + 1e-6, "round {round}");
+            }
+            worst = worst.max(len / polyline_length(&pull_reference(&map, &cells, &cfg)));
+        }
+        eprintln!("{long} routes swept in halves, worst {worst:.5} × the reference");
+        assert!(long >= 4 && worst <= 1.02, "{long} routes, worst {worst}");
     }
 
     /// Long routes (corridors of more than [`MAX_CANDIDATES`] nodes) go through the pieces:
