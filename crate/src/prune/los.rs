@@ -26,6 +26,7 @@
 //! further require a minimum exact distance from every obstacle-cell centre
 //! ([`crate::clearance`]).
 
+use super::speculate;
 use super::{PruneConfig, PruneMethod};
 use crate::clearance::segment_keeps_clearance;
 use crate::geom::Cell;
@@ -179,6 +180,10 @@ pub fn cell_path_length(cells: &[Cell]) -> f64 {
     cells.windows(2).map(|w| ((w[1].x - w[0].x) as f64).hypot((w[1].y - w[0].y) as f64)).sum()
 }
 
+/// Path points from which the first pass of [`prune`] walks its two halves side by side (a few
+/// microseconds a point with the outer-zone cost compared: a few milliseconds).
+const PARALLEL_MIN_POINTS: usize = 4096;
+
 /// Redundant-point removal on a path of cells: the indices of the points kept, in increasing
 /// order, always including the first and the last. Consecutive kept points see each other
 /// (under [`line_of_sight`] and the [`PruneConfig`] options) unless they were consecutive in the
@@ -193,6 +198,11 @@ pub fn cell_path_length(cells: &[Cell]) -> f64 {
 /// assert_eq!(prune(&map, &path, CornerRule::NoCutting, &PruneConfig::default()), vec![0, 4]);
 /// ```
 pub fn prune(map: &CostMap, path: &[Cell], corner: CornerRule, cfg: &PruneConfig) -> Vec<usize> {
+    prune_split(map, path, corner, cfg, PARALLEL_MIN_POINTS)
+}
+
+/// [`prune`], whose first fixpoint pass walks paths of `parallel_min` points or more in halves.
+fn prune_split(map: &CostMap, path: &[Cell], corner: CornerRule, cfg: &PruneConfig, parallel_min: usize) -> Vec<usize> {
     let n = path.len();
     if n <= 2 || cfg.method == PruneMethod::None {
         return (0..n).collect();
@@ -213,11 +223,44 @@ pub fn prune(map: &CostMap, path: &[Cell], corner: CornerRule, cfg: &PruneConfig
             // the new path (`a`) sees its successor (`b`), so dropping continues from `a`, as
             // repeated P1 P2 P3 tests do; passes repeat until nothing drops. Linear per pass (no
             // removal from the middle of a vector).
-            let mut kept: Vec<usize> = (0..n).collect();
+            //
             // Whether P2 drops depends only on P1 P2 P3, so a point kept last pass between the
             // same two neighbours is kept again without a look (passes after the first only look
-            // where something dropped).
-            let mut settled: Vec<Option<(usize, usize)>> = vec![None; n];
+            // where something dropped). The first pass looks at every point; on a long path it
+            // walks its two halves side by side ([`speculate::walk`]; the state is the last kept
+            // point, guessed for the second half as the point before it).
+            let drops = |a: usize, m: usize, b: usize| {
+                // Compared with the path as it is now (P1 P2 P3), so no step raises its cost.
+                let replaced = if cfg.keep_outer_cost {
+                    segment_cost(map, path[a], path[m]) + segment_cost(map, path[m], path[b])
+                } else {
+                    0.0
+                };
+                visible(a, b) && cheap_enough(a, b, replaced)
+            };
+            let walked = speculate::walk(
+                n - 2,
+                0usize,
+                PARALLEL_MIN_POINTS,
+                |mid| mid,
+                |a, t| {
+                    let m = t + 1;
+                    if drops(a, m, m + 1) { (None, a) } else { (Some((m, Some((a, m + 1)))), m) }
+                },
+            );
+            if walked.len() == n - 2 {
+                return (0..n).collect();
+            }
+            let mut kept: Vec<usize> = Vec::with_capacity(walked.len() + 2);
+            let mut settled: Vec<Option<(usize, usize)>> = Vec::with_capacity(walked.len() + 2);
+            kept.push(0);
+            settled.push(None);
+            for (m, s) in walked {
+                kept.push(m);
+                settled.push(s);
+            }
+            kept.push(n - 1);
+            settled.push(None);
             let mut out = Vec::with_capacity(n);
             let mut out_settled = Vec::with_capacity(n);
             loop {
@@ -234,13 +277,7 @@ pub fn prune(map: &CostMap, path: &[Cell], corner: CornerRule, cfg: &PruneConfig
                             out_settled.push(settled[j]);
                             continue;
                         }
-                        // Compared with the path as it is now (P1 P2 P3), so no step raises its cost.
-                        let replaced = if cfg.keep_outer_cost {
-                            segment_cost(map, path[a], path[m]) + segment_cost(map, path[m], path[b])
-                        } else {
-                            0.0
-                        };
-                        if visible(a, b) && cheap_enough(a, b, replaced) {
+                        if drops(a, m, b) {
                             changed = true;
                             continue;
                         }
@@ -443,6 +480,30 @@ mod tests {
                 return kept;
             }
         }
+    }
+
+    #[test]
+    fn long_paths_whose_first_pass_is_walked_in_halves_equal_the_reference() {
+        use crate::prune::test_maps::{Rng, serpentine_map};
+        use crate::search::{SearchConfig, find_path};
+        let mut rng = Rng(0xf1e4_0002);
+        let mut long = 0;
+        for round in 0..16 {
+            let map = serpentine_map(&mut rng, 160, 160);
+            let (Some(a), Some(b)) = (map.nearest_free(Cell::new(0, 0)), map.nearest_free(Cell::new(0, 159))) else {
+                continue;
+            };
+            let Ok(found) = find_path(&map, a, b, &SearchConfig::default()) else { continue };
+            let path = found.path.cells;
+            let cfg = PruneConfig { keep_outer_cost: round % 2 == 0, ..PruneConfig::default() };
+            let corner = [CornerRule::NoCutting, CornerRule::CutIfOneFree, CornerRule::Always][round % 3];
+            let want = fixpoint_reference(&map, &path, corner, &cfg);
+            for parallel_min in [2, 50, path.len() / 3] {
+                assert_eq!(prune_split(&map, &path, corner, &cfg, parallel_min), want, "round {round}");
+            }
+            long += 1;
+        }
+        assert!(long >= 4, "only {long} paths");
     }
 
     #[test]

@@ -14,6 +14,7 @@
 
 pub mod los;
 pub mod refine;
+mod speculate;
 pub mod taut;
 
 pub use los::{

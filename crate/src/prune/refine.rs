@@ -5,12 +5,12 @@
 //! interior vertex may slide to a nearby free cell centre when that shortens the path.
 
 use super::los::{COST_TOL, line_of_sight, segment_cost};
+use super::speculate;
 use super::{MAX_REFINE_RADIUS_CELLS, PruneConfig};
 use crate::clearance::segment_keeps_clearance;
 use crate::geom::Cell;
 use crate::grid::CornerRule;
 use crate::risk::CostMap;
-use crate::threads;
 
 /// Shortens a pruned path by local moves of its interior vertices: each vertex may move to any
 /// free cell within `cfg.refine_radius_cells` (Chebyshev) whose centre sees both neighbours (same
@@ -64,8 +64,8 @@ fn refine_split(
     pts
 }
 
-/// Interior vertices from which [`Mover::first_pass`] looks at the second half on another
-/// thread (about 3 µs a vertex on a maze: a few milliseconds).
+/// Interior vertices from which [`Mover::first_pass`] walks its second half on another thread
+/// (about 3 µs a vertex on a maze: a few milliseconds).
 const PARALLEL_MIN_VERTICES: usize = 2048;
 
 /// The local move of [`refine`] at one vertex, and passes of it over the path.
@@ -169,30 +169,30 @@ impl Mover<'_> {
         (out, out_settled, changed)
     }
 
-    /// The first pass (nothing settled yet), the same as [`Mover::pass`] from vertex 1. On a long
-    /// path its second half is looked at on another thread at once, as if the vertex before it
-    /// stayed put (what most vertices do); when the first half ends otherwise, the second half
-    /// is looked at again from what the first one left, so the result is always the serial one.
+    /// The first pass (nothing settled yet), the same as [`Mover::pass`] from vertex 1; on a
+    /// long path in two halves side by side ([`speculate::walk`]: the second half starts as if
+    /// the vertex before it stayed put, which most do).
     #[allow(clippy::type_complexity)] // as `pass`
     fn first_pass(&self, pts: &[Cell], parallel_min: usize) -> (Vec<Cell>, Vec<Option<[Cell; 3]>>, bool) {
-        let settled = vec![None; pts.len()];
         let n = pts.len();
-        if !threads::PARALLEL || n - 2 < parallel_min.max(2) {
-            return self.pass(pts, &settled, 1, pts[0]);
-        }
-        let mid = n / 2;
-        // The first half: vertices 1..mid, against a copy of the path cut after vertex mid (its
-        // successor there is pts[mid], not yet moved, as in the serial pass).
-        let ((mut out, mut out_settled, changed), guess) = threads::join(
-            || self.pass(&pts[..=mid], &settled[..=mid], 1, pts[0]),
-            || self.pass(pts, &settled, mid, pts[mid - 1]),
+        // Item t is interior vertex t + 1; the state is the vertex kept last.
+        let walked = speculate::walk(
+            n - 2,
+            pts[0],
+            parallel_min,
+            |mid| pts[mid],
+            |prev, t| {
+                let (here, next) = (pts[t + 1], pts[t + 2]);
+                match self.decide(prev, here, next) {
+                    None => (None, prev),
+                    Some(to) if to != here => (Some((to, None)), to),
+                    Some(_) => (Some((here, Some([prev, here, next]))), here),
+                }
+            },
         );
-        let before_mid = out.last().copied().unwrap_or(pts[0]);
-        let (rest, rest_settled, rest_changed) =
-            if before_mid == pts[mid - 1] { guess } else { self.pass(pts, &settled, mid, before_mid) };
-        out.extend(rest);
-        out_settled.extend(rest_settled);
-        (out, out_settled, changed || rest_changed)
+        let changed = walked.len() < n - 2 || walked.iter().any(|(_, s)| s.is_none());
+        let (out, out_settled) = walked.into_iter().unzip();
+        (out, out_settled, changed)
     }
 }
 
