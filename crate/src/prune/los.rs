@@ -241,7 +241,7 @@ fn prune_split(map: &CostMap, path: &[Cell], corner: CornerRule, cfg: &PruneConf
             let walked = speculate::walk(
                 n - 2,
                 0usize,
-                PARALLEL_MIN_POINTS,
+                parallel_min,
                 |mid| mid,
                 |a, t| {
                     let m = t + 1;
