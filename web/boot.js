@@ -35,7 +35,7 @@ import { installRobot } from './robot/panel.js';
 import { coreDefaults, coreResolutionM, readSettings, showSettings, usePageSettings } from './settings.js';
 import { installScen } from './scen.js';
 import { openLink, share } from './share.js';
-import { api, app, compare, pending, undoStack, work } from './state.js';
+import { api, app, compare, lesson, pending, undoStack, work } from './state.js';
 import { installStatus, setStatus, setSticky } from './status.js';
 import { cellToClient, resizeCanvas } from './viewport.js';
 import { wire } from './wire.js';
@@ -53,8 +53,8 @@ Object.defineProperties(api, Object.getOwnPropertyDescriptors({
   get history() { return undoStack; },
   /** Compare mode's plan B: its choices and its last result (compare.js). */
   get compare() { return compare; },
-  /** True while a plan runs in the worker or an edit waits for one. */
-  get busy() { return work.running || work.again || (pending.replan && !app.drag); },
+  /** True while a plan runs in the worker, an edit waits for one or a lesson step's map loads. */
+  get busy() { return work.running || work.again || (pending.replan && !app.drag) || lesson.fetching > 0; },
   cancel: () => cancelWork('api'),
   get planner() { return planner; },
   recoverFromCrash: (e, where) => recoverFromCrash(e, where),

@@ -124,11 +124,15 @@ async function showStep(i) {
   const step = LESSON[Math.min(LESSON.length - 1, Math.max(0, i))];
   const token = ++lesson.loading;
   let text;
+  // The page counts as busy while a step's map is fetched (tests and the API wait for it).
+  lesson.fetching++;
   try {
     text = await mapText(step.map);
   } catch (e) {
     setStatus(`The lesson's map ${e.message}; the lesson stays on step ${lesson.step + 1}.`, true);
     return false;
+  } finally {
+    lesson.fetching--;
   }
   if (token !== lesson.loading) return false; // a later step was asked for meanwhile
   lesson.step = LESSON.indexOf(step);

@@ -83,7 +83,7 @@ export const work = {
 
 /** The guided lesson (lesson.js): on or off, the step shown (0-based), what the page showed
  *  before it started, and a counter that drops a step's map load overtaken by a later one. */
-export const lesson = { active: false, step: 0, before: null, loading: 0, /** map file → text */ maps: new Map() };
+export const lesson = { active: false, step: 0, before: null, loading: 0, /** step maps being fetched */ fetching: 0, /** map file → text */ maps: new Map() };
 
 /** Compare mode (compare.js): plan B's choices (the settings that differ from plan A's), its own
  *  core session on a copy of the map, and its last answer. */

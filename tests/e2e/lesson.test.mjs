@@ -115,6 +115,7 @@ test('lesson: the step dots reach pruning, the B-spline and the TEB; Leave bring
   const undoBefore = await page.isDisabled('#undo');
   assert.equal(undoBefore, false, 'the edit is undoable');
   await page.click('#lesson-btn');
+  await idle(page); // the step's map is fetched first
   assert.equal(await page.isDisabled('#lesson-back'), true, 'Back is off on the first step');
   await page.click('#lesson-dots li:nth-child(5) button');
   let v = await lessonView(page);
