@@ -157,6 +157,29 @@ impl BandedSym {
         }
     }
 
+    /// [`BandedSym::add_outer_block`] for each of the `M` vectors `v[0], v[1], …` in turn, with
+    /// the same sums in the same order: each entry of the block is loaded once, receives the
+    /// `M` products in order and is stored once.
+    #[inline]
+    pub fn add_outer_blocks<const N: usize, const M: usize>(&mut self, first: usize, v: &[[f64; N]; M]) {
+        debug_assert!(N > 0 && first + N <= self.n && N - 1 <= self.b);
+        if self.b == HALF_BANDWIDTH_FAST {
+            add_outer_blocks_fixed::<HALF_BANDWIDTH_FAST, N, M>(&mut self.data, first, v);
+        } else {
+            let w = self.b + 1;
+            for k in 0..N {
+                let row = &mut self.data[(first + k) * w + self.b - k..(first + k) * w + self.b + 1];
+                for (m, e) in row.iter_mut().enumerate() {
+                    let mut acc = *e;
+                    for r in v {
+                        acc += r[k] * r[m];
+                    }
+                    *e = acc;
+                }
+            }
+        }
+    }
+
     /// Adds `v` to every diagonal entry (the damping of Levenberg–Marquardt).
     pub fn add_to_diagonal(&mut self, v: f64) {
         let (b, w) = (self.b, self.b + 1);
@@ -297,6 +320,26 @@ fn add_outer_block_fixed<const B: usize, const N: usize>(data: &mut [f64], first
     for k in 0..N {
         for m in 0..=k {
             blk[k * B + m] += v[k] * v[m];
+        }
+    }
+}
+
+/// [`BandedSym::add_outer_blocks`] with the bandwidth `B` a constant.
+#[inline(always)]
+fn add_outer_blocks_fixed<const B: usize, const N: usize, const M: usize>(
+    data: &mut [f64],
+    first: usize,
+    v: &[[f64; N]; M],
+) {
+    let base = first * (B + 1) + B;
+    let blk = &mut data[base..base + (N - 1) * B + N];
+    for k in 0..N {
+        for m in 0..=k {
+            let mut acc = blk[k * B + m];
+            for r in v {
+                acc += r[k] * r[m];
+            }
+            blk[k * B + m] = acc;
         }
     }
 }

@@ -52,12 +52,33 @@ pub trait ResidualSink {
         self.push_fixed(group, r, &idx, jac);
     }
 
+    /// Several residuals on the same `N` consecutive variables from `first`, in order: the same
+    /// as [`ResidualSink::push_block`] for each row (what the default does), so that sinks can
+    /// assemble them in one pass over their block.
+    fn push_blocks<const N: usize>(&mut self, first: usize, rows: &[BlockRow<N>]) {
+        for row in rows {
+            self.push_block(row.group, row.r, first, &row.jac);
+        }
+    }
+
     /// True when the residuals pushed so far already settle what the sink is collecting for
     /// (a trial point whose partial cost exceeds the current cost is rejected whatever follows),
     /// so [`LeastSquaresProblem::evaluate`] may stop early. The default never stops.
     fn saturated(&self) -> bool {
         false
     }
+}
+
+/// One residual of a [`ResidualSink::push_blocks`] batch: its group, its value and its partials
+/// on the batch's consecutive variables.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BlockRow<const N: usize> {
+    /// Group tag, as in [`ResidualSink::push`].
+    pub group: usize,
+    /// Residual value.
+    pub r: f64,
+    /// Partial derivatives by the batch's variables `first, first + 1, …` (zeros allowed).
+    pub jac: [f64; N],
 }
 
 /// A nonlinear least-squares problem `min Σ rᵢ(x)²` with a banded normal matrix.
@@ -168,6 +189,9 @@ pub struct IterationInfo {
     pub damping: f64,
 }
 
+/// Group tags whose costs [`NormalEquations`] keeps apart ([`NormalEquations::group_costs`]).
+pub const GROUPS: usize = 16;
+
 /// The normal equations `JᵀJ`, `Jᵀr` and cost accumulated from residuals.
 #[derive(Clone, Debug)]
 pub struct NormalEquations {
@@ -177,6 +201,10 @@ pub struct NormalEquations {
     pub g: Vec<f64>,
     /// Σ r².
     pub cost: f64,
+    /// Σ r² per group tag, for the tags below [`GROUPS`] (the others count in `cost` only),
+    /// summed in the order the residuals arrive: what a sink summing each group's squares
+    /// itself gets, without another evaluation.
+    pub group_costs: [f64; GROUPS],
     /// Jacobian pairs that fell outside the band.
     pub out_of_band: usize,
     /// True when some residual or derivative was NaN or infinite.
@@ -192,6 +220,7 @@ impl Default for NormalEquations {
             jtj: BandedSym::default(),
             g: Vec::new(),
             cost: 0.0,
+            group_costs: [0.0; GROUPS],
             out_of_band: 0,
             non_finite: false,
             cost_limit: f64::INFINITY,
@@ -206,6 +235,7 @@ impl NormalEquations {
         self.g.clear();
         self.g.resize(n, 0.0);
         self.cost = 0.0;
+        self.group_costs = [0.0; GROUPS];
         self.out_of_band = 0;
         self.non_finite = false;
         self.cost_limit = f64::INFINITY;
@@ -214,7 +244,7 @@ impl NormalEquations {
 
 impl ResidualSink for NormalEquations {
     #[inline]
-    fn push(&mut self, _group: usize, r: f64, jac: &[(usize, f64)]) {
+    fn push(&mut self, group: usize, r: f64, jac: &[(usize, f64)]) {
         // one pass for finiteness, the index range and whether the indices ascend
         let (mut finite, mut sorted) = (r.is_finite(), true);
         let (mut lo, mut hi, mut prev) = (usize::MAX, 0, 0);
@@ -228,6 +258,7 @@ impl ResidualSink for NormalEquations {
             return;
         }
         self.cost += r * r;
+        self.add_group_cost(group, r * r);
         if self.cost > self.cost_limit || jac.is_empty() {
             return;
         }
@@ -263,6 +294,7 @@ impl ResidualSink for NormalEquations {
             return self.push(group, r, &row);
         }
         self.cost += r * r;
+        self.add_group_cost(group, r * r);
         if self.cost > self.cost_limit {
             return;
         }
@@ -286,6 +318,7 @@ impl ResidualSink for NormalEquations {
             return self.push(group, r, &row);
         }
         self.cost += r * r;
+        self.add_group_cost(group, r * r);
         if self.cost > self.cost_limit {
             return;
         }
@@ -295,9 +328,72 @@ impl ResidualSink for NormalEquations {
         self.jtj.add_outer_block(first, jac);
     }
 
+    /// Same sums as [`ResidualSink::push_block`] row after row, in the same order: every entry
+    /// of `g` and of the block of JᵀJ is loaded once, receives the rows' contributions in their
+    /// order, and is stored once (instead of once per row). Only when the rows take the cost
+    /// past [`NormalEquations::cost_limit`] does the assembly differ (none of the rows is
+    /// assembled, where single pushes would assemble those before the limit): the normal
+    /// equations of a saturated sink are incomplete and unused either way.
+    #[inline]
+    fn push_blocks<const N: usize>(&mut self, first: usize, rows: &[BlockRow<N>]) {
+        match rows {
+            [] => {}
+            [a] => self.push_block(a.group, a.r, first, &a.jac),
+            [a, b] => self.push_rows(first, &[*a, *b]),
+            [a, b, c] => self.push_rows(first, &[*a, *b, *c]),
+            [a, b, c, d] => self.push_rows(first, &[*a, *b, *c, *d]),
+            [a, b, c, d, e] => self.push_rows(first, &[*a, *b, *c, *d, *e]),
+            [a, b, c, d, e, f] => self.push_rows(first, &[*a, *b, *c, *d, *e, *f]),
+            _ => {
+                for row in rows {
+                    self.push_block(row.group, row.r, first, &row.jac);
+                }
+            }
+        }
+    }
+
     #[inline]
     fn saturated(&self) -> bool {
         self.cost > self.cost_limit
+    }
+}
+
+impl NormalEquations {
+    #[inline(always)]
+    fn add_group_cost(&mut self, group: usize, r2: f64) {
+        if let Some(c) = self.group_costs.get_mut(group) {
+            *c += r2;
+        }
+    }
+
+    /// [`ResidualSink::push_blocks`] for exactly `M` rows (loops of constant length).
+    #[inline(always)]
+    fn push_rows<const N: usize, const M: usize>(&mut self, first: usize, rows: &[BlockRow<N>; M]) {
+        let in_band = N > 0 && first + N <= self.g.len() && N - 1 <= self.jtj.half_bandwidth();
+        let finite = rows.iter().all(|w| w.r.is_finite() && w.jac.iter().all(|j| j.is_finite()));
+        if !in_band || !finite {
+            // row by row, so the general path classifies each as before
+            for w in rows {
+                self.push_block(w.group, w.r, first, &w.jac);
+            }
+            return;
+        }
+        for w in rows {
+            self.cost += w.r * w.r;
+            self.add_group_cost(w.group, w.r * w.r);
+        }
+        if self.cost > self.cost_limit {
+            return;
+        }
+        for (i, g) in self.g[first..first + N].iter_mut().enumerate() {
+            let mut acc = *g;
+            for w in rows {
+                acc += w.jac[i] * w.r;
+            }
+            *g = acc;
+        }
+        let jac: [[f64; N]; M] = std::array::from_fn(|k| rows[k].jac);
+        self.jtj.add_outer_blocks(first, &jac);
     }
 }
 
@@ -308,6 +404,15 @@ pub struct LmWorkspace {
     trial: NormalEquations,
     delta: Vec<f64>,
     x_trial: Vec<f64>,
+}
+
+impl LmWorkspace {
+    /// Σ r² per group tag at the point [`minimize`] returned, as [`NormalEquations::group_costs`]
+    /// (meaningful when it ended with a finite evaluation: not after [`Termination::NonFinite`],
+    /// [`Termination::BandwidthViolated`] or [`Termination::NoVariables`]).
+    pub fn group_costs(&self) -> &[f64; GROUPS] {
+        &self.current.group_costs
+    }
 }
 
 /// Minimises `problem` starting from `x` (overwritten with the result), calling `observe` after
@@ -498,6 +603,45 @@ mod tests {
                     assert_eq!(by_index.jtj.get(i, j), by_block.jtj.get(i, j), "({i}, {j})");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn batched_block_pushes_equal_single_pushes_bit_for_bit() {
+        // one to seven rows per batch (seven takes the row-by-row fallback), the TEB's
+        // bandwidth and another one, costs per group included
+        for (n, b) in [(40, 10), (23, 6)] {
+            let (mut single, mut batched) = (NormalEquations::default(), NormalEquations::default());
+            single.reset(n, b);
+            batched.reset(n, b);
+            for first in 0..n - 6 {
+                let m = 1 + first % 7;
+                let rows: Vec<BlockRow<7>> = (0..m)
+                    .map(|k| BlockRow {
+                        group: k % 3,
+                        r: ((first * 5 + k) as f64 * 0.29).cos(),
+                        jac: std::array::from_fn(|i| ((first * 7 + k * 3 + i) as f64 * 0.37).sin()),
+                    })
+                    .collect();
+                for w in &rows {
+                    single.push_block(w.group, w.r, first, &w.jac);
+                }
+                batched.push_blocks(first, &rows);
+            }
+            assert_eq!(single.cost, batched.cost);
+            assert_eq!(single.group_costs, batched.group_costs);
+            assert_eq!(single.g, batched.g);
+            for i in 0..n {
+                for j in i.saturating_sub(b)..=i {
+                    assert_eq!(single.jtj.get(i, j), batched.jtj.get(i, j), "({i}, {j})");
+                }
+            }
+            // a batch with a non-finite row is classified row by row
+            batched.push_blocks(
+                0,
+                &[BlockRow { group: 0, r: 1.0, jac: [1.0; 3] }, BlockRow { group: 0, r: f64::NAN, jac: [1.0; 3] }],
+            );
+            assert!(batched.non_finite);
         }
     }
 

@@ -249,6 +249,19 @@ impl IndexedObstacles {
 
 impl ClearanceField for IndexedObstacles {
     fn clearance_m(&self, p: Point) -> f64 {
+        // an obstacle closer than the reach is listed in p's cell, so a nearest one found there
+        // below the reach is the nearest of the whole set, at the same distance (the minimum of
+        // the same per-obstacle distances); only points with nothing that close scan every
+        // obstacle. The feasibility report asks this at four points per segment, which would
+        // otherwise cost time linear in the number of obstacles for every one of them.
+        if !self.cells.is_empty() {
+            if let Some(near) = self.near(p) {
+                let (d, _) = near.distance_and_gradient_below(p, self.reach_m);
+                if d < self.reach_m {
+                    return d;
+                }
+            }
+        }
         self.set.clearance_m(p)
     }
 

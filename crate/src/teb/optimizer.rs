@@ -528,7 +528,16 @@ pub(crate) fn run_outer_iterations(
             && report.termination != Termination::MaxIterations
             && outer + 1 < cfg.no_outer_iterations
             && (clear_enough(cfg, input, band) || {
-                let c = p.term_costs(&ws.x);
+                // the costs of LM's last evaluation, which is the result's (summed in the
+                // evaluation's order, so equal to evaluating the problem again)
+                let c = if matches!(
+                    report.termination,
+                    Termination::NonFinite | Termination::BandwidthViolated | Termination::NoVariables
+                ) {
+                    p.term_costs(&ws.x)
+                } else {
+                    TermCosts::from_groups(ws.lm.group_costs())
+                };
                 let adaptive = c.obstacle + c.dynamic_obstacle;
                 adaptive * (cfg.weight_adapt_factor - 1.0) <= CONVERGED_WEIGHT_SHARE * c.total
             });

@@ -11,7 +11,7 @@ use super::obstacles::MovingDisc;
 use super::terms::{self, BoundPenalty, PoseVec};
 use crate::distance::ClearanceField;
 use crate::geom::Pose;
-use crate::optim::{LeastSquaresProblem, ResidualSink};
+use crate::optim::{BlockRow, LeastSquaresProblem, ResidualSink};
 use crate::robot::Twist;
 use serde::{Deserialize, Serialize};
 
@@ -54,6 +54,8 @@ pub enum Term {
 
 /// Number of [`Term`]s.
 pub const TERM_COUNT: usize = 14;
+// the solver keeps every term's cost apart
+const _: () = assert!(TERM_COUNT <= crate::optim::GROUPS);
 
 /// Weighted cost `γ_k Σ e²` of each term at one band, and their sum.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -109,6 +111,19 @@ impl TermCosts {
             dynamic_obstacle_inflation: a[13],
             total: a.iter().sum(),
         }
+    }
+}
+
+impl TermCosts {
+    /// The costs from per-group sums of squares indexed by [`Term`] (as
+    /// [`crate::optim::LmWorkspace::group_costs`] keeps them), equal to [`TebProblem::term_costs`]
+    /// at the same point when the sums were taken in the same order.
+    pub(crate) fn from_groups(groups: &[f64]) -> Self {
+        let mut a = [0.0; TERM_COUNT];
+        for (t, g) in a.iter_mut().zip(groups) {
+            *t = *g;
+        }
+        TermCosts::from_array(&a)
     }
 }
 
@@ -234,6 +249,42 @@ fn emit<S: ResidualSink, const N: usize>(
     sink.push(term as usize, sw * r.value, &jac[..m]);
 }
 
+/// The residuals of one place on the band that share its consecutive variables, collected so
+/// that the sink assembles them in one pass ([`ResidualSink::push_blocks`]); pushed in the order
+/// they were added, the sums equal those of [`emit`]'s one by one.
+struct Batch<const N: usize> {
+    rows: [BlockRow<N>; BATCH_ROWS],
+    len: usize,
+}
+
+/// Most residuals of one [`Batch`] (a segment's velocity, turn rate, two wheel speeds and two
+/// kinematics residuals).
+const BATCH_ROWS: usize = 6;
+
+impl<const N: usize> Batch<N> {
+    fn new() -> Self {
+        Batch { rows: [BlockRow { group: 0, r: 0.0, jac: [0.0; N] }; BATCH_ROWS], len: 0 }
+    }
+
+    /// Adds `√γ · e` with Jacobian `√γ · ∂e/∂local`, skipping an all-zero residual as [`emit`]
+    /// does.
+    #[inline]
+    fn add(&mut self, term: Term, sw: f64, r: &terms::Residual<N>) {
+        if r.value == 0.0 && r.grad.iter().all(|g| *g == 0.0) {
+            return;
+        }
+        if let Some(row) = self.rows.get_mut(self.len) {
+            *row = BlockRow { group: term as usize, r: sw * r.value, jac: r.grad.map(|g| sw * g) };
+            self.len += 1;
+        }
+    }
+
+    #[inline]
+    fn push<S: ResidualSink>(&self, sink: &mut S, first: usize) {
+        sink.push_blocks(first, &self.rows[..self.len]);
+    }
+}
+
 /// A term of `[x₁, y₁, θ₁, x₂, y₂, θ₂]` as one of the segment's `[x₁, y₁, θ₁, ΔT, x₂, y₂, θ₂]`.
 #[inline]
 fn with_dt_gap(r: &terms::Residual<6>) -> terms::Residual<7> {
@@ -348,8 +399,11 @@ impl LeastSquaresProblem for TebProblem<'_> {
                     cfg.inflation_dist,
                     &pen,
                 );
-                emit(sink, Term::Obstacle, w_ob, &ob, &idx);
-                emit(sink, Term::Inflation, w_inf, &inf, &idx);
+                // a free pose's three variables are consecutive: one batch
+                let mut batch = Batch::<3>::new();
+                batch.add(Term::Obstacle, w_ob, &ob);
+                batch.add(Term::Inflation, w_inf, &inf);
+                batch.push(sink, pose_var(n, i).unwrap_or(0));
             }
             if w_path > 0.0 && !self.path.is_empty() {
                 let (lo, hi) = self.path_window.get(i).copied().unwrap_or((0, self.path.len()));
@@ -390,19 +444,29 @@ impl LeastSquaresProblem for TebProblem<'_> {
             let dt = x[dt_var(k)];
             let (i1, i2) = (pose_idx(pose_var(n, k)), pose_idx(pose_var(n, k + 1)));
             let seg = [i1[0], i1[1], i1[2], Some(dt_var(k)), i2[0], i2[1], i2[2]];
+            // a segment between two free poses spans 7 consecutive variables from pose k's x:
+            // its residuals go to the sink as one batch, in the order emit would push them
+            let interior = seg.iter().all(|v| v.is_some());
+            let mut batch = Batch::<7>::new();
+            let mut put = |sink: &mut S, term: Term, sw: f64, r: &terms::Residual<7>| {
+                if interior { batch.add(term, sw, r) } else { emit(sink, term, sw, r, &seg) }
+            };
             let [ev, ew] = terms::velocity_of(&rates, &lim, &pen);
-            emit(sink, Term::VelocityX, w_v, &ev, &seg);
-            emit(sink, Term::VelocityTheta, w_w, &ew, &seg);
+            put(sink, Term::VelocityX, w_v, &ev);
+            put(sink, Term::VelocityTheta, w_w, &ew);
             if w_wheel > 0.0 {
                 let [el, er] = terms::wheel_speeds_of(&rates, cfg.track_width, cfg.max_wheel_speed, &pen);
-                emit(sink, Term::WheelSpeed, w_wheel, &el, &seg);
-                emit(sink, Term::WheelSpeed, w_wheel, &er, &seg);
+                put(sink, Term::WheelSpeed, w_wheel, &el);
+                put(sink, Term::WheelSpeed, w_wheel, &er);
             }
             // the kinematics leave ΔT out: with a zero partial for it they span the segment's
             // consecutive variables like the other segment terms (zeros add nothing)
             let [nh, fd] = terms::kinematics_trig(p1, sc1, p2, sc2);
-            emit(sink, Term::KinematicsNh, w_nh, &with_dt_gap(&nh), &seg);
-            emit(sink, Term::KinematicsForwardDrive, w_fd, &with_dt_gap(&fd), &seg);
+            put(sink, Term::KinematicsNh, w_nh, &with_dt_gap(&nh));
+            put(sink, Term::KinematicsForwardDrive, w_fd, &with_dt_gap(&fd));
+            if interior {
+                batch.push(sink, seg[0].unwrap_or(0));
+            }
             emit(sink, Term::TimeOptimal, w_t, &terms::time_optimal(dt), &[Some(dt_var(k))]);
 
             if k == 0 {
@@ -435,8 +499,15 @@ impl LeastSquaresProblem for TebProblem<'_> {
                     i3[2],
                 ];
                 let [a, aw] = terms::acceleration_of(&rates, dt, &next, dt2, &lim, &pen);
-                emit(sink, Term::AccelerationX, w_a, &a, &idx);
-                emit(sink, Term::AccelerationTheta, w_aw, &aw, &idx);
+                if idx.iter().all(|v| v.is_some()) {
+                    let mut batch = Batch::<11>::new();
+                    batch.add(Term::AccelerationX, w_a, &a);
+                    batch.add(Term::AccelerationTheta, w_aw, &aw);
+                    batch.push(sink, idx[0].unwrap_or(0));
+                } else {
+                    emit(sink, Term::AccelerationX, w_a, &a, &idx);
+                    emit(sink, Term::AccelerationTheta, w_aw, &aw, &idx);
+                }
                 rates = next;
             }
             sc1 = sc2;
@@ -505,6 +576,20 @@ mod tests {
         ne.reset(p.num_params(), p.half_bandwidth());
         p.evaluate(x, &mut ne);
         ne
+    }
+
+    #[test]
+    fn solver_group_costs_equal_the_term_costs_bit_for_bit() {
+        // the loop's convergence test reads the term costs from LM's last evaluation instead of
+        // evaluating the problem again: both must sum the same squares in the same order
+        let (s, band) = shaken_problem_input();
+        let p = problem(&s, band.len());
+        let mut x = Vec::new();
+        pack(&band, &mut x);
+        let ne = normal_equations(&p, &x);
+        let want = p.term_costs(&x);
+        assert_eq!(TermCosts::from_groups(&ne.group_costs), want);
+        assert!(want.obstacle > 0.0 && want.velocity_x > 0.0 && want.kinematics_nh > 0.0, "{want:?}");
     }
 
     #[test]

@@ -17,14 +17,23 @@ use std::time::Instant;
 
 /// Runs the subcommand.
 pub fn run(argv: &[String]) -> Result<(), String> {
-    let args = Args::parse(argv, &["runs", "poses"], &["json"])?;
+    let args = Args::parse(argv, &["runs", "poses", "loop"], &["json"])?;
     let runs = args.count("runs", 31, amrplan::limits::BENCH_RUNS)? as usize;
     let json = args.has("json");
     if args.get("poses").is_some() {
         // one scaling row only (for profiling one band length)
         const POSES: CountRange = CountRange { min: 3, max: 5000, unit: "poses" };
         let n = args.count("poses", 100, POSES)? as usize;
-        return scaling(runs, &[n], &mut TebWorkspace::default());
+        let loops = match args.get("loop") {
+            None | Some("both") => Loops::Both,
+            Some("current") => Loops::Current,
+            Some("old") => Loops::Old,
+            Some(other) => return Err(format!("--loop {other}: give current, old or both")),
+        };
+        return scaling(runs, &[n], loops, &mut TebWorkspace::default());
+    }
+    if args.get("loop").is_some() {
+        return Err("--loop selects the loop of one scaling row: give it with --poses N".into());
     }
     if !json {
         outln!(
@@ -90,7 +99,7 @@ pub fn run(argv: &[String]) -> Result<(), String> {
         if let Some(s) = scenarios().last() {
             solver_baseline(s, runs)?;
         }
-        scaling(runs, &[25, 50, 100, 200, 400], &mut ws)?;
+        scaling(runs, &[25, 50, 100, 200, 400], Loops::Both, &mut ws)?;
         homotopy_cycle(runs)?;
         outln!(
             "(median of {runs} runs, native; us/iter = median / LM iterations; time_s vs min_t_s = forward-backward profile on the same path)"
@@ -152,28 +161,57 @@ fn time_runs(
     Ok((times[times.len() / 2], times[0], r))
 }
 
-/// Time per pose against band length on the `dense` scene stretched to 25 … 400 poses: flat
-/// when every LM iteration is linear in the band length (the banded solve).
-fn scaling(runs: usize, sizes: &[usize], ws: &mut TebWorkspace) -> Result<(), String> {
+/// Which loops a scaling row times (`--loop`, for profiling one of them alone).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Loops {
+    Both,
+    Current,
+    Old,
+}
+
+/// Time per pose against band length on the `dense` scene stretched to 25 … 400 poses, and time
+/// per pose and LM iteration: the latter is flat when every LM iteration is linear in the band
+/// length (the banded solve), whatever number of iterations each scene needs.
+fn scaling(runs: usize, sizes: &[usize], loops: Loops, ws: &mut TebWorkspace) -> Result<(), String> {
     outln!("scaling (the dense100 scene continued, 20 discs per 12 m), current vs old loop:");
+    outln!("  (us/pose/it = median / poses / LM iterations: the cost of one iteration per pose)");
     let mut old_ws = TebWorkspace::default();
     old_ws.variant = LoopVariant::Reference;
     for &n in sizes {
         let s = dense_with_poses(n);
         let old = reference(&s);
-        let (old_median, old_fastest, old_r) = time_runs(runs, || run_scenario(&old, &mut old_ws), "scaling")?;
-        let (median, fastest, r) = time_runs(runs, || run_scenario(&s, ws), "scaling")?;
-        let (poses, old_poses) = (r.band.len() as f64, old_r.band.len() as f64);
-        outln!(
-            "  {poses:>4} poses {:>3} discs: {:>6.2} us/pose median, {:>6.2} fastest ({:>2} LM it., {median:>8.1} us) | old {:>6.2} median, {:>6.2} fastest ({:>2} LM it.)",
-            s.obstacles.len(),
-            median / poses,
-            fastest / poses,
-            r.stats.lm_iterations,
-            old_median / old_poses,
-            old_fastest / old_poses,
-            old_r.stats.lm_iterations
-        );
+        let mut line = String::new();
+        if loops != Loops::Old {
+            let (median, fastest, r) = time_runs(runs, || run_scenario(&s, ws), "scaling")?;
+            let (poses, it) = (r.band.len() as f64, r.stats.lm_iterations.max(1) as f64);
+            line += &format!(
+                "{poses:>4} poses {:>3} discs: {:>6.2} us/pose median, {:>6.2} fastest, {:>5.3} us/pose/it ({:>2} LM it. / {:>2} ev., {median:>8.1} us)",
+                s.obstacles.len(),
+                median / poses,
+                fastest / poses,
+                median / poses / it,
+                r.stats.lm_iterations,
+                r.stats.lm_evaluations,
+            );
+        }
+        if loops != Loops::Current {
+            let (old_median, old_fastest, old_r) = time_runs(runs, || run_scenario(&old, &mut old_ws), "scaling")?;
+            let (poses, it) = (old_r.band.len() as f64, old_r.stats.lm_iterations.max(1) as f64);
+            if loops == Loops::Old {
+                line += &format!("{poses:>4} poses {:>3} discs: ", s.obstacles.len());
+            } else {
+                line += " | ";
+            }
+            line += &format!(
+                "old {:>6.2} median, {:>6.2} fastest, {:>5.3} us/pose/it ({:>2} LM it. / {:>2} ev.)",
+                old_median / poses,
+                old_fastest / poses,
+                old_median / poses / it,
+                old_r.stats.lm_iterations,
+                old_r.stats.lm_evaluations,
+            );
+        }
+        outln!("  {line}");
     }
     Ok(())
 }
