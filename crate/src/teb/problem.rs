@@ -221,7 +221,7 @@ fn emit<S: ResidualSink, const N: usize>(
     r: &terms::Residual<N>,
     idx: &[Option<usize>; N],
 ) {
-    if r.value == 0.0 && r.grad.iter().all(|g| *g == 0.0) {
+    if r.is_zero() {
         return;
     }
     if idx.iter().all(|i| i.is_some()) {
@@ -249,6 +249,16 @@ fn emit<S: ResidualSink, const N: usize>(
     sink.push(term as usize, sw * r.value, &jac[..m]);
 }
 
+impl<const N: usize> terms::Residual<N> {
+    /// True when the value and every partial are zero (±0): the residual adds nothing. One
+    /// test of the bits instead of a branch per partial (NaN is not zero either way).
+    #[inline]
+    fn is_zero(&self) -> bool {
+        let bits = self.grad.iter().fold(self.value.to_bits(), |a, g| a | g.to_bits());
+        bits << 1 == 0
+    }
+}
+
 /// The residuals of one place on the band that share its consecutive variables, collected so
 /// that the sink assembles them in one pass ([`ResidualSink::push_blocks`]); pushed in the order
 /// they were added, the sums equal those of [`emit`]'s one by one.
@@ -270,7 +280,7 @@ impl<const N: usize> Batch<N> {
     /// does.
     #[inline]
     fn add(&mut self, term: Term, sw: f64, r: &terms::Residual<N>) {
-        if r.value == 0.0 && r.grad.iter().all(|g| *g == 0.0) {
+        if r.is_zero() {
             return;
         }
         if let Some(row) = self.rows.get_mut(self.len) {

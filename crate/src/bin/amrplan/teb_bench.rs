@@ -62,8 +62,11 @@ pub fn run(argv: &[String]) -> Result<(), String> {
     for s in scenarios() {
         // the baseline first: the previous loop (every iteration, chord splits, soft limits only)
         let old = reference(&s);
-        let (old_median, old_fastest, old_r) = time_runs(runs, || run_scenario(&old, &mut old_ws), old.name)?;
-        let (median, fastest, r) = time_runs(runs, || run_scenario(&s, &mut ws), s.name)?;
+        let [(old_median, old_fastest, old_r), (median, fastest, r)] = time_alternating(
+            runs,
+            [&mut || run_scenario(&old, &mut old_ws), &mut || run_scenario(&s, &mut ws)],
+            s.name,
+        )?;
         let sum = summarize(&s, &r);
         let per_iter = median / sum.lm_iterations.max(1) as f64;
         if json {
@@ -73,6 +76,8 @@ pub fn run(argv: &[String]) -> Result<(), String> {
                 "obstacles": sum.obstacles,
                 "median_micros": median,
                 "micros_per_iteration": per_iter,
+                "lm_iterations": sum.lm_iterations,
+                "final_cost": sum.final_cost,
                 "min_clearance_m": sum.min_clearance_m,
                 "min_obstacle_dist_m": sum.min_obstacle_dist_m,
                 "max_v_ratio": sum.max_v_ratio,
@@ -142,23 +147,30 @@ fn reference(s: &Scenario) -> Scenario {
     }
 }
 
-/// Median and fastest of `runs` timed calls of `f` (µs), with the last result.
-fn time_runs(
+/// Median and fastest of `runs` timed calls of each of the `fs` (µs), with its last result; the
+/// calls alternate (first, second, first, …) so that the machine's load, which changes from one
+/// moment to the next on a shared machine, weighs on each of them alike.
+fn time_alternating<const K: usize>(
     runs: usize,
-    mut f: impl FnMut() -> Result<TebResult, TebError>,
+    mut fs: [&mut dyn FnMut() -> Result<TebResult, TebError>; K],
     name: &str,
-) -> Result<(f64, f64, TebResult), String> {
-    let mut times = Vec::with_capacity(runs);
-    let mut last = None;
+) -> Result<[(f64, f64, TebResult); K], String> {
+    let mut times: [Vec<f64>; K] = std::array::from_fn(|_| Vec::with_capacity(runs));
+    let mut last: [Option<TebResult>; K] = std::array::from_fn(|_| None);
     for _ in 0..runs.max(1) {
-        let t0 = Instant::now();
-        let r = f().map_err(|e| format!("scenario {name}: {e}"))?;
-        times.push(t0.elapsed().as_secs_f64() * 1e6);
-        last = Some(r);
+        for (k, f) in fs.iter_mut().enumerate() {
+            let t0 = Instant::now();
+            let r = f().map_err(|e| format!("scenario {name}: {e}"))?;
+            times[k].push(t0.elapsed().as_secs_f64() * 1e6);
+            last[k] = Some(r);
+        }
     }
-    let r = last.ok_or("no run")?;
-    times.sort_by(f64::total_cmp);
-    Ok((times[times.len() / 2], times[0], r))
+    let mut out = Vec::with_capacity(K);
+    for (mut t, r) in times.into_iter().zip(last) {
+        t.sort_by(f64::total_cmp);
+        out.push((t[t.len() / 2], t[0], r.ok_or("no run")?));
+    }
+    out.try_into().map_err(|_| "timing rows lost".to_string())
 }
 
 /// Which loops a scaling row times (`--loop`, for profiling one of them alone).
@@ -174,42 +186,54 @@ enum Loops {
 /// length (the banded solve), whatever number of iterations each scene needs.
 fn scaling(runs: usize, sizes: &[usize], loops: Loops, ws: &mut TebWorkspace) -> Result<(), String> {
     outln!("scaling (the dense100 scene continued, 20 discs per 12 m), current vs old loop:");
-    outln!("  (us/pose/it = median / poses / LM iterations: the cost of one iteration per pose)");
+    outln!(
+        "  us/pose = time / poses, us/pose/it = time / poses / LM iterations (one iteration's cost per pose), each median / fastest of {runs} runs"
+    );
     let mut old_ws = TebWorkspace::default();
     old_ws.variant = LoopVariant::Reference;
+    // one loop's figures: µs per pose and per pose and LM iteration (median / fastest), counts
+    let figures = |median: f64, fastest: f64, r: &TebResult| {
+        let (poses, it) = (r.band.len() as f64, r.stats.lm_iterations.max(1) as f64);
+        format!(
+            "{:>6.2} / {:>6.2} us/pose, {:>5.3} / {:>5.3} us/pose/it, {:>2} LM it. / {:>2} ev.",
+            median / poses,
+            fastest / poses,
+            median / poses / it,
+            fastest / poses / it,
+            r.stats.lm_iterations,
+            r.stats.lm_evaluations,
+        )
+    };
     for &n in sizes {
         let s = dense_with_poses(n);
         let old = reference(&s);
+        let mut current = || run_scenario(&s, ws);
+        let mut previous = || run_scenario(&old, &mut old_ws);
+        let timed = match loops {
+            Loops::Both => time_alternating(runs, [&mut current, &mut previous], "scaling")?.map(Some),
+            Loops::Current => {
+                let [c] = time_alternating(runs, [&mut current], "scaling")?;
+                [Some(c), None]
+            }
+            Loops::Old => {
+                let [o] = time_alternating(runs, [&mut previous], "scaling")?;
+                [None, Some(o)]
+            }
+        };
         let mut line = String::new();
-        if loops != Loops::Old {
-            let (median, fastest, r) = time_runs(runs, || run_scenario(&s, ws), "scaling")?;
-            let (poses, it) = (r.band.len() as f64, r.stats.lm_iterations.max(1) as f64);
-            line += &format!(
-                "{poses:>4} poses {:>3} discs: {:>6.2} us/pose median, {:>6.2} fastest, {:>5.3} us/pose/it ({:>2} LM it. / {:>2} ev., {median:>8.1} us)",
-                s.obstacles.len(),
-                median / poses,
-                fastest / poses,
-                median / poses / it,
-                r.stats.lm_iterations,
-                r.stats.lm_evaluations,
-            );
+        if let [Some((median, fastest, r)), _] = &timed {
+            line += &format!("{:>4} poses {:>3} discs: ", r.band.len(), s.obstacles.len());
+            line += &figures(*median, *fastest, r);
+            line += &format!(" ({median:.1} us)");
         }
-        if loops != Loops::Current {
-            let (old_median, old_fastest, old_r) = time_runs(runs, || run_scenario(&old, &mut old_ws), "scaling")?;
-            let (poses, it) = (old_r.band.len() as f64, old_r.stats.lm_iterations.max(1) as f64);
-            if loops == Loops::Old {
-                line += &format!("{poses:>4} poses {:>3} discs: ", s.obstacles.len());
+        if let [current, Some((old_median, old_fastest, old_r))] = &timed {
+            if current.is_none() {
+                line += &format!("{:>4} poses {:>3} discs: ", old_r.band.len(), s.obstacles.len());
             } else {
                 line += " | ";
             }
-            line += &format!(
-                "old {:>6.2} median, {:>6.2} fastest, {:>5.3} us/pose/it ({:>2} LM it. / {:>2} ev.)",
-                old_median / poses,
-                old_fastest / poses,
-                old_median / poses / it,
-                old_r.stats.lm_iterations,
-                old_r.stats.lm_evaluations,
-            );
+            line += "old ";
+            line += &figures(*old_median, *old_fastest, old_r);
         }
         outln!("  {line}");
     }
