@@ -161,7 +161,7 @@ impl BandedSym {
     /// the same sums in the same order: each entry of the block is loaded once, receives the
     /// `M` products in order and is stored once.
     #[inline]
-    pub fn add_outer_blocks<const N: usize, const M: usize>(&mut self, first: usize, v: &[[f64; N]; M]) {
+    pub fn add_outer_blocks<const N: usize, const M: usize>(&mut self, first: usize, v: &[&[f64; N]; M]) {
         debug_assert!(N > 0 && first + N <= self.n && N - 1 <= self.b);
         if self.b == HALF_BANDWIDTH_FAST {
             add_outer_blocks_fixed::<HALF_BANDWIDTH_FAST, N, M>(&mut self.data, first, v);
@@ -329,7 +329,7 @@ fn add_outer_block_fixed<const B: usize, const N: usize>(data: &mut [f64], first
 fn add_outer_blocks_fixed<const B: usize, const N: usize, const M: usize>(
     data: &mut [f64],
     first: usize,
-    v: &[[f64; N]; M],
+    v: &[&[f64; N]; M],
 ) {
     let base = first * (B + 1) + B;
     let blk = &mut data[base..base + (N - 1) * B + N];

@@ -336,14 +336,14 @@ impl ResidualSink for NormalEquations {
     /// equations of a saturated sink are incomplete and unused either way.
     #[inline]
     fn push_blocks<const N: usize>(&mut self, first: usize, rows: &[BlockRow<N>]) {
-        match rows {
-            [] => {}
-            [a] => self.push_block(a.group, a.r, first, &a.jac),
-            [a, b] => self.push_rows(first, &[*a, *b]),
-            [a, b, c] => self.push_rows(first, &[*a, *b, *c]),
-            [a, b, c, d] => self.push_rows(first, &[*a, *b, *c, *d]),
-            [a, b, c, d, e] => self.push_rows(first, &[*a, *b, *c, *d, *e]),
-            [a, b, c, d, e, f] => self.push_rows(first, &[*a, *b, *c, *d, *e, *f]),
+        match rows.len() {
+            0 => {}
+            1 => self.push_block(rows[0].group, rows[0].r, first, &rows[0].jac),
+            2 => self.push_rows::<N, 2>(first, rows),
+            3 => self.push_rows::<N, 3>(first, rows),
+            4 => self.push_rows::<N, 4>(first, rows),
+            5 => self.push_rows::<N, 5>(first, rows),
+            6 => self.push_rows::<N, 6>(first, rows),
             _ => {
                 for row in rows {
                     self.push_block(row.group, row.r, first, &row.jac);
@@ -368,7 +368,13 @@ impl NormalEquations {
 
     /// [`ResidualSink::push_blocks`] for exactly `M` rows (loops of constant length).
     #[inline(always)]
-    fn push_rows<const N: usize, const M: usize>(&mut self, first: usize, rows: &[BlockRow<N>; M]) {
+    fn push_rows<const N: usize, const M: usize>(&mut self, first: usize, rows: &[BlockRow<N>]) {
+        let Ok(rows) = <&[BlockRow<N>; M]>::try_from(rows) else {
+            for row in rows {
+                self.push_block(row.group, row.r, first, &row.jac);
+            }
+            return;
+        };
         let in_band = N > 0 && first + N <= self.g.len() && N - 1 <= self.jtj.half_bandwidth();
         let finite = rows.iter().all(|w| w.r.is_finite() && w.jac.iter().all(|j| j.is_finite()));
         if !in_band || !finite {
@@ -392,7 +398,7 @@ impl NormalEquations {
             }
             *g = acc;
         }
-        let jac: [[f64; N]; M] = std::array::from_fn(|k| rows[k].jac);
+        let jac: [&[f64; N]; M] = std::array::from_fn(|k| &rows[k].jac);
         self.jtj.add_outer_blocks(first, &jac);
     }
 }

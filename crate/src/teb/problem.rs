@@ -262,18 +262,16 @@ impl<const N: usize> terms::Residual<N> {
 /// The residuals of one place on the band that share its consecutive variables, collected so
 /// that the sink assembles them in one pass ([`ResidualSink::push_blocks`]); pushed in the order
 /// they were added, the sums equal those of [`emit`]'s one by one.
-struct Batch<const N: usize> {
-    rows: [BlockRow<N>; BATCH_ROWS],
+/// `M` is the most rows it takes (a segment's velocity, turn rate, two wheel speeds and two
+/// kinematics residuals: 6).
+struct Batch<const N: usize, const M: usize> {
+    rows: [BlockRow<N>; M],
     len: usize,
 }
 
-/// Most residuals of one [`Batch`] (a segment's velocity, turn rate, two wheel speeds and two
-/// kinematics residuals).
-const BATCH_ROWS: usize = 6;
-
-impl<const N: usize> Batch<N> {
+impl<const N: usize, const M: usize> Batch<N, M> {
     fn new() -> Self {
-        Batch { rows: [BlockRow { group: 0, r: 0.0, jac: [0.0; N] }; BATCH_ROWS], len: 0 }
+        Batch { rows: [BlockRow { group: 0, r: 0.0, jac: [0.0; N] }; M], len: 0 }
     }
 
     /// Adds `√γ · e` with Jacobian `√γ · ∂e/∂local`, skipping an all-zero residual as [`emit`]
@@ -410,7 +408,7 @@ impl LeastSquaresProblem for TebProblem<'_> {
                     &pen,
                 );
                 // a free pose's three variables are consecutive: one batch
-                let mut batch = Batch::<3>::new();
+                let mut batch = Batch::<3, 2>::new();
                 batch.add(Term::Obstacle, w_ob, &ob);
                 batch.add(Term::Inflation, w_inf, &inf);
                 batch.push(sink, pose_var(n, i).unwrap_or(0));
@@ -457,7 +455,7 @@ impl LeastSquaresProblem for TebProblem<'_> {
             // a segment between two free poses spans 7 consecutive variables from pose k's x:
             // its residuals go to the sink as one batch, in the order emit would push them
             let interior = seg.iter().all(|v| v.is_some());
-            let mut batch = Batch::<7>::new();
+            let mut batch = Batch::<7, 6>::new();
             let mut put = |sink: &mut S, term: Term, sw: f64, r: &terms::Residual<7>| {
                 if interior { batch.add(term, sw, r) } else { emit(sink, term, sw, r, &seg) }
             };
@@ -510,7 +508,7 @@ impl LeastSquaresProblem for TebProblem<'_> {
                 ];
                 let [a, aw] = terms::acceleration_of(&rates, dt, &next, dt2, &lim, &pen);
                 if idx.iter().all(|v| v.is_some()) {
-                    let mut batch = Batch::<11>::new();
+                    let mut batch = Batch::<11, 2>::new();
                     batch.add(Term::AccelerationX, w_a, &a);
                     batch.add(Term::AccelerationTheta, w_aw, &aw);
                     batch.push(sink, idx[0].unwrap_or(0));
