@@ -187,19 +187,22 @@ enum Loops {
 fn scaling(runs: usize, sizes: &[usize], loops: Loops, ws: &mut TebWorkspace) -> Result<(), String> {
     outln!("scaling (the dense100 scene continued, 20 discs per 12 m), current vs old loop:");
     outln!(
-        "  us/pose = time / poses, us/pose/it = time / poses / LM iterations (one iteration's cost per pose), each median / fastest of {runs} runs"
+        "  us/pose = time / poses; us/pose/it and us/pose/ev = time / poses / LM iterations and / problem evaluations (one iteration's and one evaluation's cost per pose); each median / fastest of {runs} runs"
     );
     let mut old_ws = TebWorkspace::default();
     old_ws.variant = LoopVariant::Reference;
     // one loop's figures: µs per pose and per pose and LM iteration (median / fastest), counts
     let figures = |median: f64, fastest: f64, r: &TebResult| {
         let (poses, it) = (r.band.len() as f64, r.stats.lm_iterations.max(1) as f64);
+        let ev = r.stats.lm_evaluations.max(1) as f64;
         format!(
-            "{:>6.2} / {:>6.2} us/pose, {:>5.3} / {:>5.3} us/pose/it, {:>2} LM it. / {:>2} ev.",
+            "{:>6.2} / {:>6.2} us/pose, {:>5.3} / {:>5.3} us/pose/it, {:>5.3} / {:>5.3} us/pose/ev, {:>2} LM it. / {:>2} ev.",
             median / poses,
             fastest / poses,
             median / poses / it,
             fastest / poses / it,
+            median / poses / ev,
+            fastest / poses / ev,
             r.stats.lm_iterations,
             r.stats.lm_evaluations,
         )
