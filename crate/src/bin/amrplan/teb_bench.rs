@@ -17,14 +17,23 @@ use std::time::Instant;
 
 /// Runs the subcommand.
 pub fn run(argv: &[String]) -> Result<(), String> {
-    let args = Args::parse(argv, &["runs", "poses"], &["json"])?;
+    let args = Args::parse(argv, &["runs", "poses", "loop"], &["json"])?;
     let runs = args.count("runs", 31, amrplan::limits::BENCH_RUNS)? as usize;
     let json = args.has("json");
     if args.get("poses").is_some() {
         // one scaling row only (for profiling one band length)
         const POSES: CountRange = CountRange { min: 3, max: 5000, unit: "poses" };
         let n = args.count("poses", 100, POSES)? as usize;
-        return scaling(runs, &[n], &mut TebWorkspace::default());
+        let loops = match args.get("loop") {
+            None | Some("both") => Loops::Both,
+            Some("current") => Loops::Current,
+            Some("old") => Loops::Old,
+            Some(other) => return Err(format!("--loop {other}: give current, old or both")),
+        };
+        return scaling(runs, &[n], loops, &mut TebWorkspace::default());
+    }
+    if args.get("loop").is_some() {
+        return Err("--loop selects the loop of one scaling row: give it with --poses N".into());
     }
     if !json {
         outln!(
@@ -53,8 +62,11 @@ pub fn run(argv: &[String]) -> Result<(), String> {
     for s in scenarios() {
         // the baseline first: the previous loop (every iteration, chord splits, soft limits only)
         let old = reference(&s);
-        let (old_median, old_fastest, old_r) = time_runs(runs, || run_scenario(&old, &mut old_ws), old.name)?;
-        let (median, fastest, r) = time_runs(runs, || run_scenario(&s, &mut ws), s.name)?;
+        let [(old_median, old_fastest, old_r), (median, fastest, r)] = time_alternating(
+            runs,
+            [&mut || run_scenario(&old, &mut old_ws), &mut || run_scenario(&s, &mut ws)],
+            s.name,
+        )?;
         let sum = summarize(&s, &r);
         let per_iter = median / sum.lm_iterations.max(1) as f64;
         if json {
@@ -64,6 +76,8 @@ pub fn run(argv: &[String]) -> Result<(), String> {
                 "obstacles": sum.obstacles,
                 "median_micros": median,
                 "micros_per_iteration": per_iter,
+                "lm_iterations": sum.lm_iterations,
+                "final_cost": sum.final_cost,
                 "min_clearance_m": sum.min_clearance_m,
                 "min_obstacle_dist_m": sum.min_obstacle_dist_m,
                 "max_v_ratio": sum.max_v_ratio,
@@ -90,7 +104,7 @@ pub fn run(argv: &[String]) -> Result<(), String> {
         if let Some(s) = scenarios().last() {
             solver_baseline(s, runs)?;
         }
-        scaling(runs, &[25, 50, 100, 200, 400], &mut ws)?;
+        scaling(runs, &[25, 50, 100, 200, 400], Loops::Both, &mut ws)?;
         homotopy_cycle(runs)?;
         outln!(
             "(median of {runs} runs, native; us/iter = median / LM iterations; time_s vs min_t_s = forward-backward profile on the same path)"
@@ -133,47 +147,98 @@ fn reference(s: &Scenario) -> Scenario {
     }
 }
 
-/// Median and fastest of `runs` timed calls of `f` (µs), with the last result.
-fn time_runs(
+/// Median and fastest of `runs` timed calls of each of the `fs` (µs), with its last result; the
+/// calls alternate (first, second, first, …) so that the machine's load, which changes from one
+/// moment to the next on a shared machine, weighs on each of them alike.
+fn time_alternating<const K: usize>(
     runs: usize,
-    mut f: impl FnMut() -> Result<TebResult, TebError>,
+    mut fs: [&mut dyn FnMut() -> Result<TebResult, TebError>; K],
     name: &str,
-) -> Result<(f64, f64, TebResult), String> {
-    let mut times = Vec::with_capacity(runs);
-    let mut last = None;
+) -> Result<[(f64, f64, TebResult); K], String> {
+    let mut times: [Vec<f64>; K] = std::array::from_fn(|_| Vec::with_capacity(runs));
+    let mut last: [Option<TebResult>; K] = std::array::from_fn(|_| None);
     for _ in 0..runs.max(1) {
-        let t0 = Instant::now();
-        let r = f().map_err(|e| format!("scenario {name}: {e}"))?;
-        times.push(t0.elapsed().as_secs_f64() * 1e6);
-        last = Some(r);
+        for (k, f) in fs.iter_mut().enumerate() {
+            let t0 = Instant::now();
+            let r = f().map_err(|e| format!("scenario {name}: {e}"))?;
+            times[k].push(t0.elapsed().as_secs_f64() * 1e6);
+            last[k] = Some(r);
+        }
     }
-    let r = last.ok_or("no run")?;
-    times.sort_by(f64::total_cmp);
-    Ok((times[times.len() / 2], times[0], r))
+    let mut out = Vec::with_capacity(K);
+    for (mut t, r) in times.into_iter().zip(last) {
+        t.sort_by(f64::total_cmp);
+        out.push((t[t.len() / 2], t[0], r.ok_or("no run")?));
+    }
+    out.try_into().map_err(|_| "timing rows lost".to_string())
 }
 
-/// Time per pose against band length on the `dense` scene stretched to 25 … 400 poses: flat
-/// when every LM iteration is linear in the band length (the banded solve).
-fn scaling(runs: usize, sizes: &[usize], ws: &mut TebWorkspace) -> Result<(), String> {
+/// Which loops a scaling row times (`--loop`, for profiling one of them alone).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Loops {
+    Both,
+    Current,
+    Old,
+}
+
+/// Time per pose against band length on the `dense` scene stretched to 25 … 400 poses, and time
+/// per pose and LM iteration: the latter is flat when every LM iteration is linear in the band
+/// length (the banded solve), whatever number of iterations each scene needs.
+fn scaling(runs: usize, sizes: &[usize], loops: Loops, ws: &mut TebWorkspace) -> Result<(), String> {
     outln!("scaling (the dense100 scene continued, 20 discs per 12 m), current vs old loop:");
+    outln!(
+        "  us/pose = time / poses; us/pose/it and us/pose/ev = time / poses / LM iterations and / problem evaluations (one iteration's and one evaluation's cost per pose); each median / fastest of {runs} runs"
+    );
     let mut old_ws = TebWorkspace::default();
     old_ws.variant = LoopVariant::Reference;
+    // one loop's figures: µs per pose and per pose and LM iteration (median / fastest), counts
+    let figures = |median: f64, fastest: f64, r: &TebResult| {
+        let (poses, it) = (r.band.len() as f64, r.stats.lm_iterations.max(1) as f64);
+        let ev = r.stats.lm_evaluations.max(1) as f64;
+        format!(
+            "{:>6.2} / {:>6.2} us/pose, {:>5.3} / {:>5.3} us/pose/it, {:>5.3} / {:>5.3} us/pose/ev, {:>2} LM it. / {:>2} ev.",
+            median / poses,
+            fastest / poses,
+            median / poses / it,
+            fastest / poses / it,
+            median / poses / ev,
+            fastest / poses / ev,
+            r.stats.lm_iterations,
+            r.stats.lm_evaluations,
+        )
+    };
     for &n in sizes {
         let s = dense_with_poses(n);
         let old = reference(&s);
-        let (old_median, old_fastest, old_r) = time_runs(runs, || run_scenario(&old, &mut old_ws), "scaling")?;
-        let (median, fastest, r) = time_runs(runs, || run_scenario(&s, ws), "scaling")?;
-        let (poses, old_poses) = (r.band.len() as f64, old_r.band.len() as f64);
-        outln!(
-            "  {poses:>4} poses {:>3} discs: {:>6.2} us/pose median, {:>6.2} fastest ({:>2} LM it., {median:>8.1} us) | old {:>6.2} median, {:>6.2} fastest ({:>2} LM it.)",
-            s.obstacles.len(),
-            median / poses,
-            fastest / poses,
-            r.stats.lm_iterations,
-            old_median / old_poses,
-            old_fastest / old_poses,
-            old_r.stats.lm_iterations
-        );
+        let mut current = || run_scenario(&s, ws);
+        let mut previous = || run_scenario(&old, &mut old_ws);
+        let timed = match loops {
+            Loops::Both => time_alternating(runs, [&mut current, &mut previous], "scaling")?.map(Some),
+            Loops::Current => {
+                let [c] = time_alternating(runs, [&mut current], "scaling")?;
+                [Some(c), None]
+            }
+            Loops::Old => {
+                let [o] = time_alternating(runs, [&mut previous], "scaling")?;
+                [None, Some(o)]
+            }
+        };
+        let mut line = String::new();
+        if let [Some((median, fastest, r)), _] = &timed {
+            line += &format!("{:>4} poses {:>3} discs: ", r.band.len(), s.obstacles.len());
+            line += &figures(*median, *fastest, r);
+            line += &format!(" ({median:.1} us)");
+        }
+        if let [current, Some((old_median, old_fastest, old_r))] = &timed {
+            if current.is_none() {
+                line += &format!("{:>4} poses {:>3} discs: ", old_r.band.len(), s.obstacles.len());
+            } else {
+                line += " | ";
+            }
+            line += "old ";
+            line += &figures(*old_median, *old_fastest, old_r);
+        }
+        outln!("  {line}");
     }
     Ok(())
 }
