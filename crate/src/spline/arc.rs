@@ -443,8 +443,10 @@ impl BSpline {
         let at = |i: usize| total * i as f64 / count as f64;
         // Samples `lo..hi` (of 0..=count): each depends on its own arc length alone, so any
         // split gives the same samples, bit for bit.
+        // The first run gets room for every sample, so the second's are appended without a
+        // reallocation (which would hold both copies at once).
         let run = |lo: usize, hi: usize| {
-            let mut out = Vec::with_capacity(hi - lo);
+            let mut out = Vec::with_capacity(if lo == 0 { count + 1 } else { hi - lo });
             let last = table.spans.len() - 1;
             // The first span whose end reaches the first sample's arc length (ends never
             // decrease), then walked forward.
