@@ -47,6 +47,7 @@
 
 use crate::distance::ClearanceField;
 use crate::geom::{Point, Vec2};
+use crate::threads;
 use serde::{Deserialize, Serialize};
 
 mod arc;
@@ -255,6 +256,9 @@ const GL_W: [f64; 5] = [
 
 /// Sub-intervals per knot span in the arc-length table.
 const ARC_STEPS_PER_SPAN: usize = 16;
+
+/// Samples from which [`smooth`] measures a curve's samples in two halves side by side.
+const PARALLEL_MIN_SAMPLES: usize = 8_192;
 
 impl BSpline {
     /// The clamped uniform B-spline of degree `min(3, n − 1)` over `n` control points.
@@ -577,9 +581,20 @@ fn global_polygon(wp: &[Point], level: &[u32], max_steps: u32) -> (Vec<Point>, V
 /// ```
 pub fn smooth(
     waypoints: &[Point],
-    field: &dyn ClearanceField,
+    field: &(dyn ClearanceField + Sync),
     required_clearance_m: f64,
     cfg: &SplineConfig,
+) -> Result<SmoothPath, SplineError> {
+    smooth_split(waypoints, field, required_clearance_m, cfg, PARALLEL_MIN_SAMPLES)
+}
+
+/// [`smooth`], measuring the samples in two halves side by side from `parallel_min` samples.
+fn smooth_split(
+    waypoints: &[Point],
+    field: &(dyn ClearanceField + Sync),
+    required_clearance_m: f64,
+    cfg: &SplineConfig,
+    parallel_min: usize,
 ) -> Result<SmoothPath, SplineError> {
     cfg.validate()?;
     if !(required_clearance_m.is_finite() && required_clearance_m >= 0.0) {
@@ -623,33 +638,49 @@ pub fn smooth(
         let samples = spline.sample_by_arc_length(cfg.sample_spacing_m);
         let mut bump = vec![false; n];
         if cfg.enforce_clearance {
-            // Whether each span is straight, looked at once per span.
-            let mut straight: Vec<Option<bool>> = vec![None; ctrl.len()];
-            let mut on_straight_leg = |k: usize| {
-                cfg.mode == SplineMode::Corners
-                    && *straight[k].get_or_insert_with(|| span_is_straight(&ctrl, k, spline.degree()))
+            // The waypoints to tighten because of samples `part` (each sample decides alone).
+            let to_tighten = |part: &[Sample]| {
+                let mut out = Vec::new();
+                // Whether each span is straight, looked at once per span.
+                let mut straight: Vec<Option<bool>> = vec![None; ctrl.len()];
+                let mut on_straight_leg = |k: usize| {
+                    cfg.mode == SplineMode::Corners
+                        && *straight[k].get_or_insert_with(|| span_is_straight(&ctrl, k, spline.degree()))
+                };
+                // The samples' parameters increase: their spans are found by walking forward.
+                let mut k = part.first().map_or(spline.degree(), |s| spline.span(s.u));
+                for s in part {
+                    k = spline.span_after(k, s.u);
+                    // A sample on a straight leg counts for nothing whatever its clearance: it
+                    // lies on the pruned polyline itself, which no transition changes. Only the
+                    // others are measured, exactly only where it matters: below the required
+                    // clearance.
+                    if on_straight_leg(k) {
+                        continue;
+                    }
+                    let c = field.clearance_and_gradient_below(s.pos, required_clearance_m).0;
+                    if c >= required_clearance_m - 1e-9 {
+                        continue;
+                    }
+                    let near = (k.saturating_sub(spline.degree())..=k)
+                        .map(|j| src[j])
+                        .filter(|&i| i > 0 && i + 1 < n && level[i] <= cfg.max_tighten_steps)
+                        .min_by(|&a, &b| wp[a].distance(s.pos).total_cmp(&wp[b].distance(s.pos)));
+                    out.extend(near);
+                }
+                out
             };
-            // The samples' parameters increase: their spans are found by walking forward.
-            let mut k = spline.degree();
-            for s in &samples {
-                k = spline.span_after(k, s.u);
-                // A sample on a straight leg counts for nothing whatever its clearance: it lies
-                // on the pruned polyline itself, which no transition changes. Only the others
-                // are measured, exactly only where it matters: below the required clearance.
-                if on_straight_leg(k) {
-                    continue;
-                }
-                let c = field.clearance_and_gradient_below(s.pos, required_clearance_m).0;
-                if c >= required_clearance_m - 1e-9 {
-                    continue;
-                }
-                let near = (k.saturating_sub(spline.degree())..=k)
-                    .map(|j| src[j])
-                    .filter(|&i| i > 0 && i + 1 < n && level[i] <= cfg.max_tighten_steps)
-                    .min_by(|&a, &b| wp[a].distance(s.pos).total_cmp(&wp[b].distance(s.pos)));
-                if let Some(i) = near {
-                    bump[i] = true;
-                }
+            // A long curve's samples in two halves side by side: the same waypoints either way.
+            let marked = if samples.len() < parallel_min.max(2) {
+                to_tighten(&samples)
+            } else {
+                let (a, b) = samples.split_at(samples.len() / 2);
+                let (mut first, second) = threads::join(|| to_tighten(a), || to_tighten(b));
+                first.extend(second);
+                first
+            };
+            for i in marked {
+                bump[i] = true;
             }
         }
         if !bump.contains(&true) {
@@ -929,6 +960,44 @@ mod tests {
             assert_eq!(c.samples_split(&table, 0.01, parallel_min), one, "split from {parallel_min}");
         }
         assert_eq!(c.sample_by_arc_length(0.01), one);
+    }
+
+    #[test]
+    fn long_curves_measured_in_halves_are_tightened_alike() {
+        // A long zigzag with a pole inside every corner, some close enough to need tightening:
+        // the same curve, tightening levels and rounds whichever way the samples are split.
+        struct Poles(Vec<Point>);
+        impl ClearanceField for Poles {
+            fn clearance_m(&self, p: Point) -> f64 {
+                // The poles lie along x in order, 2 m apart: only the nearest two can be nearest.
+                let i = ((p.x / 2.0).round() as usize).min(self.0.len() - 1);
+                let lo = i.saturating_sub(1);
+                self.0[lo..(i + 2).min(self.0.len())].iter().map(|q| q.distance(p)).fold(f64::INFINITY, f64::min)
+            }
+            fn gradient(&self, _: Point) -> Vec2 {
+                Vec2::ZERO
+            }
+        }
+        let mut next = crate::prune::test_maps::unit_stream(0x1f83_d9ab_fb41_bd6bu64);
+        let wp: Vec<Point> = (0..200).map(|i| Point::new(i as f64 * 2.0, if i % 2 == 0 { 0.0 } else { 2.0 })).collect();
+        let poles = Poles(
+            (0..200)
+                .map(|i| {
+                    let inside = if i % 2 == 0 { 0.3 } else { -0.3 };
+                    Point::new(i as f64 * 2.0, wp[i].y + inside + (next() - 0.5) * 0.2)
+                })
+                .collect(),
+        );
+        let cfg = SplineConfig::default();
+        let whole = smooth_split(&wp, &poles, 0.25, &cfg, usize::MAX).unwrap();
+        assert!(whole.samples.len() > 10_000 && whole.tighten.iter().any(|&t| t > 0), "nothing to compare");
+        for parallel_min in [2, 5000] {
+            assert_eq!(
+                smooth_split(&wp, &poles, 0.25, &cfg, parallel_min).unwrap(),
+                whole,
+                "split from {parallel_min}"
+            );
+        }
     }
 
     #[test]
