@@ -239,6 +239,15 @@ fn scaling(runs: usize, sizes: &[usize], loops: Loops, ws: &mut TebWorkspace) ->
             line += &figures(*old_median, *old_fastest, old_r);
         }
         outln!("  {line}");
+        if loops == Loops::Both {
+            // The same work at every length: the old loop's fixed 4 × 5 iterations over the
+            // obstacle index the current loop uses, so time per pose itself shows the linear
+            // solve (the rows above need a different number of iterations per scene).
+            let fixed = Scenario { config: TebConfig { time_scale_to_limits: false, ..s.config }, ..s.clone() };
+            let mut fixed_run = || run_scenario(&fixed, &mut old_ws);
+            let [(median, fastest, r)] = time_alternating(runs, [&mut fixed_run], "scaling")?;
+            outln!("  {:>4} poses, fixed iterations: {}", r.band.len(), figures(median, fastest, &r));
+        }
     }
     Ok(())
 }
