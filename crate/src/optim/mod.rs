@@ -334,6 +334,11 @@ impl ResidualSink for NormalEquations {
     /// past [`NormalEquations::cost_limit`] does the assembly differ (none of the rows is
     /// assembled, where single pushes would assemble those before the limit): the normal
     /// equations of a saturated sink are incomplete and unused either way.
+    ///
+    /// The page's module assembles row by row (the trait's default): there the batches gained
+    /// nothing measurable, and their unrolled copies for every batch shape would take ~4 KB of
+    /// its first-load budget.
+    #[cfg(not(target_arch = "wasm32"))]
     #[inline]
     fn push_blocks<const N: usize>(&mut self, first: usize, rows: &[BlockRow<N>]) {
         match rows.len() {
@@ -367,6 +372,7 @@ impl NormalEquations {
     }
 
     /// [`ResidualSink::push_blocks`] for exactly `M` rows (loops of constant length).
+    #[cfg(not(target_arch = "wasm32"))]
     #[inline(always)]
     fn push_rows<const N: usize, const M: usize>(&mut self, first: usize, rows: &[BlockRow<N>]) {
         let Ok(rows) = <&[BlockRow<N>; M]>::try_from(rows) else {

@@ -180,6 +180,21 @@ pub fn cell_path_length(cells: &[Cell]) -> f64 {
     cells.windows(2).map(|w| ((w[1].x - w[0].x) as f64).hypot((w[1].y - w[0].y) as f64)).sum()
 }
 
+/// Whether P2 = `path[m]` drops between P1 = `path[a]` and P3 = `path[b]` (`[a, m, b]`): P1 sees
+/// P3 and, with keep_outer_cost, the shortcut is not dearer than P1 → P2 → P3 as the path is now
+/// (so no step raises its cost). Not inlined: both the first pass and the later ones call it.
+#[inline(never)]
+fn drops_between(map: &CostMap, path: &[Cell], corner: CornerRule, cfg: &PruneConfig, [a, m, b]: [usize; 3]) -> bool {
+    let (pa, pb) = (path[a], path[b]);
+    let visible = line_of_sight(map, pa, pb, corner)
+        && (cfg.min_clearance_cells <= 0.0 || segment_keeps_clearance(map, pa, pb, cfg.min_clearance_cells));
+    if !visible {
+        return false;
+    }
+    !cfg.keep_outer_cost
+        || segment_cost(map, pa, pb) <= segment_cost(map, pa, path[m]) + segment_cost(map, path[m], pb) + COST_TOL
+}
+
 /// Path points from which the first pass of [`prune`] walks its two halves side by side (a few
 /// microseconds a point with the outer-zone cost compared: a few milliseconds).
 const PARALLEL_MIN_POINTS: usize = 4096;
@@ -229,15 +244,7 @@ fn prune_split(map: &CostMap, path: &[Cell], corner: CornerRule, cfg: &PruneConf
             // where something dropped). The first pass looks at every point; on a long path it
             // walks its two halves side by side ([`speculate::walk`]; the state is the last kept
             // point, guessed for the second half as the point before it).
-            let drops = |a: usize, m: usize, b: usize| {
-                // Compared with the path as it is now (P1 P2 P3), so no step raises its cost.
-                let replaced = if cfg.keep_outer_cost {
-                    segment_cost(map, path[a], path[m]) + segment_cost(map, path[m], path[b])
-                } else {
-                    0.0
-                };
-                visible(a, b) && cheap_enough(a, b, replaced)
-            };
+            let drops = |a: usize, m: usize, b: usize| drops_between(map, path, corner, cfg, [a, m, b]);
             let walked = speculate::walk(
                 n - 2,
                 0usize,

@@ -86,6 +86,9 @@ impl Mover<'_> {
     /// What becomes of `here` between `prev` (already decided in this pass) and `next` (not
     /// yet): `None` when it is dropped (its neighbours see each other), else where it goes
     /// (`here` itself when nothing shorter is allowed).
+    // Not inlined: its two callers (the first pass and the later ones) share one copy, which
+    // keeps the page's module small; a call per vertex costs nothing next to its body.
+    #[inline(never)]
     fn decide(&self, prev: Cell, here: Cell, next: Cell) -> Option<Cell> {
         let (map, cfg) = (self.map, self.cfg);
         let dist = |a: Cell, b: Cell| ((a.x - b.x) as f64).hypot((a.y - b.y) as f64);

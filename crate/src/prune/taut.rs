@@ -317,6 +317,7 @@ struct Piece {
 
 /// [`pull`]'s first pass: cuts `route` into pieces of about [`PIECE_NODES`] nodes, decided while
 /// the corners are collected.
+#[inline(never)] // three call sites in `pull`, one copy in the page's module
 fn pieces_of(map: &CostMap, route: &[Vec2], r: i32, seen: &mut SeenPoints) -> Vec<Piece> {
     let mut pieces = Vec::new();
     let mut corners: Vec<(i32, i32, usize)> = Vec::new();
@@ -965,6 +966,29 @@ mod tests {
         assert!(shorter > 20, "only {shorter} searches found a shorter path");
     }
 
+    /// What [`pull`] promises of `got`, pulled from `route`: the same ends, every segment clear
+    /// (or kept from the input), never longer, and with keep_outer_cost never dearer.
+    fn assert_pulled_keeps_the_guarantees(
+        map: &CostMap,
+        route: &[Vec2],
+        got: &[Vec2],
+        cfg: &PruneConfig,
+        round: usize,
+    ) {
+        assert_eq!((got[0], got[got.len() - 1]), (route[0], route[route.len() - 1]), "round {round}");
+        for w in got.windows(2) {
+            // A segment of the input kept as it was is in line of sight between cell centres,
+            // which may pass a corner the stricter segment_clear refuses.
+            let kept = route.windows(2).any(|v| v == w);
+            assert!(kept || segment_clear(map, w[0], w[1]), "round {round}: {} → {}", w[0], w[1]);
+        }
+        let (len, old_len) = (polyline_length(got), polyline_length(route));
+        assert!(len <= old_len + 1e-9, "round {round}: {len} > {old_len}");
+        if cfg.keep_outer_cost {
+            assert!(path_risk_cost(map, got) <= path_risk_cost(map, route) + 1e-6, "round {round}");
+        }
+    }
+
     /// Routes long enough for the first pass to sweep them in two halves (serpentines, every
     /// grid-path cell a vertex): the guarantees hold and the result stays near the whole-corridor
     /// reference.
@@ -988,16 +1012,9 @@ mod tests {
             let cfg = PruneConfig { keep_outer_cost: round % 2 == 0, ..PruneConfig::default() };
             let route: Vec<Vec2> = cells.iter().map(|&c| cell_point(c)).collect();
             let got = pull(&map, &cells, &cfg);
-            assert_eq!((got[0], got[got.len() - 1]), (route[0], route[route.len() - 1]), "round {round}");
-            for w in got.windows(2) {
-                let kept = route.windows(2).any(|v| v == w);
-                assert!(kept || segment_clear(&map, w[0], w[1]), "round {round}: {} → {}", w[0], w[1]);
-            }
+            assert_pulled_keeps_the_guarantees(&map, &route, &got, &cfg, round);
             let (len, old_len) = (polyline_length(&got), polyline_length(&route));
             assert!(len < old_len - 1.0, "round {round}: {len} vs {old_len}: nothing pulled");
-            if cfg.keep_outer_cost {
-                assert!(path_risk_cost(&map, &got) <= path_risk_cost(&map, &route) + 1e-6, "round {round}");
-            }
             worst = worst.max(len / polyline_length(&pull_reference(&map, &cells, &cfg)));
         }
         eprintln!("{long} routes swept in halves, worst {worst:.5} × the reference");
@@ -1048,18 +1065,8 @@ mod tests {
             }
             pieced += 1;
             let got = pull(&map, &cells, &cfg);
-            assert_eq!((got[0], got[got.len() - 1]), (route[0], route[route.len() - 1]), "round {round}");
-            for w in got.windows(2) {
-                // A segment of the input kept as it was is in line of sight between cell centres,
-                // which may pass a corner the stricter segment_clear refuses.
-                let kept = route.windows(2).any(|v| v == w);
-                assert!(kept || segment_clear(&map, w[0], w[1]), "round {round}: {} → {}", w[0], w[1]);
-            }
+            assert_pulled_keeps_the_guarantees(&map, &route, &got, &cfg, round);
             let (len, old_len) = (polyline_length(&got), polyline_length(&route));
-            assert!(len <= old_len + 1e-9, "round {round}: {len} > {old_len}");
-            if cfg.keep_outer_cost {
-                assert!(path_risk_cost(&map, &got) <= path_risk_cost(&map, &route) + 1e-6, "round {round}");
-            }
             let reference = polyline_length(&pull_reference(&map, &cells, &cfg));
             worst = worst.max(len / reference);
             if round % 2 == 0 {

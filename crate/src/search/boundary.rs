@@ -12,8 +12,6 @@ use super::jump_table::JumpTable;
 use super::lines::Lines;
 use super::neighbours::corner_index;
 use crate::grid::{CornerRule, MOVES};
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 
 /// The stop layer of one map under one corner rule.
 pub(crate) struct Boundary {
@@ -223,47 +221,57 @@ pub(crate) fn patch_k(w: i32, h: i32, zones: &[u8], k: &[f32], x: i32, y: i32) -
 /// 1.7 s of a JPS plan there.
 #[derive(Default)]
 struct PatchMemo {
-    seen: HashMap<(u8, [u32; 9]), [u8; 9], BuildHasherDefault<PatchHasher>>,
+    /// Open addressing with linear probing over a power-of-two table, grown at half full: a few
+    /// lines of code where the standard map would add its generic machinery to the page's module.
+    slots: Vec<Option<(PatchKey, [u8; 9])>>,
+    len: usize,
 }
+
+/// A patch by its exact bits: the free-neighbour byte and the nine k values (f32 widened to f64,
+/// so their f32 bits are all there is).
+type PatchKey = (u8, [u32; 9]);
 
 impl PatchMemo {
     fn successors(&mut self, corner: CornerRule, free: u8, patch: &[f64; 9]) -> [u8; 9] {
-        // The patch holds f32 values widened to f64, so their f32 bits are the whole key.
         let key = (free, patch.map(|v| (v as f32).to_bits()));
-        *self.seen.entry(key).or_insert_with(|| std::array::from_fn(|d| successors(corner, d, free, patch)))
-    }
-}
-
-/// A multiply-rotate hash of the patch keys (SipHash's protection against chosen keys buys
-/// nothing here, and costs more than the lookups it guards).
-#[derive(Default)]
-struct PatchHasher(u64);
-
-impl Hasher for PatchHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(b as u64);
+        if self.slots.is_empty() {
+            self.slots = vec![None; 64];
         }
+        let mut at = self.slot_of(&key);
+        if let Some((_, succ)) = self.slots[at] {
+            return succ;
+        }
+        let succ = std::array::from_fn(|d| successors(corner, d, free, patch));
+        if 2 * (self.len + 1) > self.slots.len() {
+            let grown = vec![None; 2 * self.slots.len()];
+            let old = std::mem::replace(&mut self.slots, grown);
+            for (k, v) in old.into_iter().flatten() {
+                let to = self.slot_of(&k);
+                self.slots[to] = Some((k, v));
+            }
+            at = self.slot_of(&key);
+        }
+        self.slots[at] = Some((key, succ));
+        self.len += 1;
+        succ
     }
 
-    fn write_u8(&mut self, v: u8) {
-        self.write_u64(v as u64);
-    }
-
-    fn write_u32(&mut self, v: u32) {
-        self.write_u64(v as u64);
-    }
-
-    fn write_u64(&mut self, v: u64) {
-        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x517c_c1b7_2722_0a95);
-    }
-
-    fn write_usize(&mut self, v: usize) {
-        self.write_u64(v as u64);
+    /// The slot holding `key`, or the empty one where it belongs.
+    fn slot_of(&self, key: &PatchKey) -> usize {
+        let mask = self.slots.len() - 1;
+        let mut h = key.0 as u64;
+        for &v in &key.1 {
+            // A multiply-rotate mix (keys are not chosen by an adversary).
+            h = (h.rotate_left(5) ^ v as u64).wrapping_mul(0x517c_c1b7_2722_0a95);
+        }
+        let mut at = (h >> 32) as usize & mask;
+        while let Some((k, _)) = &self.slots[at] {
+            if k == key {
+                break;
+            }
+            at = (at + 1) & mask;
+        }
+        at
     }
 }
 
