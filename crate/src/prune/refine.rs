@@ -47,10 +47,8 @@ fn refine_split(
     let mut settled: Vec<Option<[Cell; 3]>> = vec![None; pts.len()];
     // Bounded: every accepted move shortens the path by a positive amount on a finite lattice.
     for round in 0..10_000 {
-        let (out, out_settled, changed) =
-            if round == 0 { mover.first_pass(&pts, parallel_min) } else { mover.pass(&pts, &settled, 1, pts[0]) };
-        let mut out = out;
-        let mut out_settled = out_settled;
+        let (mut out, mut out_settled, changed) =
+            if round == 0 { mover.first_pass(&pts, parallel_min) } else { mover.pass(&pts, &settled) };
         out.insert(0, pts[0]);
         out_settled.insert(0, None);
         out.push(pts[pts.len() - 1]);
@@ -128,25 +126,18 @@ impl Mover<'_> {
         Some(best.1)
     }
 
-    /// One pass over the interior vertices `from..pts.len() − 1`, front to back, the vertex
-    /// before `from` being `prev`: the kept vertices (ends left out), whether each stayed put
-    /// with its three cells, and whether anything changed. Each vertex sees its predecessor as
+    /// One pass over the interior vertices, front to back: the kept vertices (ends left out),
+    /// whether each stayed put with its three cells, and whether anything changed. Each vertex sees its predecessor as
     /// already moved in this pass and its successor as not yet, as when moving them in place;
     /// writing into a new list makes a removal cost nothing.
     #[allow(clippy::type_complexity)] // the pass's three outputs, named in the doc
-    fn pass(
-        &self,
-        pts: &[Cell],
-        settled: &[Option<[Cell; 3]>],
-        from: usize,
-        prev: Cell,
-    ) -> (Vec<Cell>, Vec<Option<[Cell; 3]>>, bool) {
+    fn pass(&self, pts: &[Cell], settled: &[Option<[Cell; 3]>]) -> (Vec<Cell>, Vec<Option<[Cell; 3]>>, bool) {
         let n = pts.len();
-        let mut out = Vec::with_capacity(n - from);
-        let mut out_settled = Vec::with_capacity(n - from);
+        let mut out = Vec::with_capacity(n);
+        let mut out_settled = Vec::with_capacity(n);
         let mut changed = false;
-        let mut prev = prev;
-        for j in from..n - 1 {
+        let mut prev = pts[0];
+        for j in 1..n - 1 {
             let (here, next) = (pts[j], pts[j + 1]);
             if settled[j] == Some([prev, here, next]) {
                 out.push(here);
@@ -172,8 +163,8 @@ impl Mover<'_> {
         (out, out_settled, changed)
     }
 
-    /// The first pass (nothing settled yet), the same as [`Mover::pass`] from vertex 1; on a
-    /// long path in two halves side by side ([`speculate::walk`]: the second half starts as if
+    /// The first pass, the same as [`Mover::pass`] with nothing settled; on a long path in two
+    /// halves side by side ([`speculate::walk`]: the second half starts as if
     /// the vertex before it stayed put, which most do).
     #[allow(clippy::type_complexity)] // as `pass`
     fn first_pass(&self, pts: &[Cell], parallel_min: usize) -> (Vec<Cell>, Vec<Option<[Cell; 3]>>, bool) {
