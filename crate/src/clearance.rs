@@ -465,7 +465,7 @@ impl ClearanceField for ObstacleClearance<'_> {
     /// of the values), in one pass over the distance transform.
     ///
     /// A long curve's points (a maze's kilometre of spline samples) are taken in two halves side
-    /// by side ([`threads::join`]): a minimum is the same however the points are split.
+    /// by side (on another thread, natively): a minimum is the same however the points are split.
     fn min_clearance_over_m(&self, points: &[Point]) -> f64 {
         let min_cells = |part: &[Point]| {
             let grid: Vec<Vec2> = part.iter().map(|&p| self.frame.world_to_grid(p)).collect();

@@ -213,7 +213,7 @@ pub fn path_risk_cost(map: &CostMap, points: &[Vec2]) -> f64 {
 ///
 /// A route whose corridor holds at most [`MAX_CANDIDATES`] nodes is searched whole. A longer
 /// one is pulled in pieces of about [`PIECE_NODES`] nodes, whose boundaries are decided
-/// in one pass while the corners are collected (from [`SPLIT_SWEEP_VERTICES`] vertices, in two
+/// in one pass while the corners are collected (from 1024 vertices, in two
 /// halves cut at the middle vertex, side by side), then once more around each boundary, in a
 /// window from three quarters into the piece before it to a quarter into the piece after it,
 /// so that no first-pass boundary (a vertex of the input, not pulled) stays where it was when
