@@ -217,6 +217,23 @@ struct ArcSpan {
     shape: Shape,
 }
 
+impl ArcSpan {
+    /// The heading of a straight span (the direction of its chord), `None` for a bending one.
+    ///
+    /// # Units
+    /// Radians.
+    fn line_heading(&self) -> Option<f64> {
+        match self.shape {
+            Shape::Line(_) => {
+                let c = &self.poly.c;
+                let chord = c[1] + c[2] + c[3];
+                Some(chord.y.atan2(chord.x))
+            }
+            Shape::Curve { .. } => None,
+        }
+    }
+}
+
 /// The arc-length table of a curve (see [`BSpline::arc_table`]).
 pub(super) struct ArcTable {
     /// The spans of positive width, in order.
@@ -417,27 +434,37 @@ impl BSpline {
     /// [`BSpline::samples_from_table`], in two halves side by side from `parallel_min` samples.
     pub(super) fn samples_split(&self, table: &ArcTable, spacing_m: f64, parallel_min: usize) -> Vec<Sample> {
         let total = table.total();
-        let sample = |poly: Option<&SpanPoly>, u: f64, s: f64| {
-            let (v, pos, a) = match poly {
+        // `line`: the heading of the straight span the sample lies on. There the curve keeps one
+        // direction (to within `STRAIGHT_TOL`), so its heading is that direction's and its
+        // curvature 0: one `atan2` a span instead of one a sample (a fifth of a sample's cost),
+        // and no curvature made of rounding noise divided by a small speed near a stop.
+        let sample = |poly: Option<&SpanPoly>, line: Option<f64>, u: f64, s: f64| {
+            let (v, pos) = match poly {
                 Some(poly) => {
                     let t = poly.t(u);
-                    (poly.d1(t), poly.point(t), poly.d2(t))
+                    (poly.d1(t), poly.point(t))
                 }
-                None => (self.first_derivative(u), self.point(u).to_vec2(), self.second_derivative(u)),
+                None => (self.first_derivative(u), self.point(u).to_vec2()),
             };
             let speed = v.length();
-            let curvature_per_m = if speed < 1e-9 { None } else { Some(v.perp_dot(a) / (speed * speed * speed)) };
-            Sample {
-                u,
-                s_m: s,
-                pos: Point::new(pos.x, pos.y),
-                heading_rad: if speed > 1e-12 { v.y.atan2(v.x) } else { f64::NAN },
-                curvature_per_m,
-            }
+            let (heading_rad, curvature_per_m) = match line {
+                Some(h) => (if speed > 1e-12 { h } else { f64::NAN }, (speed >= 1e-9).then_some(0.0)),
+                None => {
+                    let a = match poly {
+                        Some(poly) => poly.d2(poly.t(u)),
+                        None => self.second_derivative(u),
+                    };
+                    (
+                        if speed > 1e-12 { v.y.atan2(v.x) } else { f64::NAN },
+                        if speed < 1e-9 { None } else { Some(v.perp_dot(a) / (speed * speed * speed)) },
+                    )
+                }
+            };
+            Sample { u, s_m: s, pos: Point::new(pos.x, pos.y), heading_rad, curvature_per_m }
         };
         let first = table.spans.first().map(|s| &s.poly);
         if total.is_nan() || total <= 0.0 || spacing_m.is_nan() || spacing_m <= 0.0 || table.spans.is_empty() {
-            return vec![sample(first, 0.0, 0.0)];
+            return vec![sample(first, None, 0.0, 0.0)];
         }
         let count = (total / spacing_m).ceil().max(1.0) as usize;
         let at = |i: usize| total * i as f64 / count as f64;
@@ -451,14 +478,19 @@ impl BSpline {
             // The first span whose end reaches the first sample's arc length (ends never
             // decrease), then walked forward.
             let mut idx = table.spans[..last].partition_point(|sp| sp.s_b < at(lo));
+            let mut line = table.spans[idx].line_heading();
             for i in lo..hi {
                 let s = at(i);
+                let from = idx;
                 while idx < last && table.spans[idx].s_b < s {
                     idx += 1;
                 }
                 let span = &table.spans[idx];
+                if idx != from {
+                    line = span.line_heading();
+                }
                 let u = if i == count { 1.0 } else { table.invert(span, s) };
-                out.push(sample(Some(&span.poly), u, s));
+                out.push(sample(Some(&span.poly), line, u, s));
             }
             out
         };
@@ -476,6 +508,38 @@ impl BSpline {
 mod tests {
     use super::super::{SplineConfig, control_polygon};
     use super::*;
+
+    #[test]
+    fn straight_legs_keep_their_direction_and_zero_curvature() {
+        // An L of two long legs: the corner-mode curve runs along each leg, straight, outside its
+        // one transition. There every sample's heading is the leg's own direction and its
+        // curvature exactly 0; inside the transition it turns through the corner.
+        let (a, b, c) = (Point::new(1.0, 2.0), Point::new(7.0, 5.0), Point::new(4.0, 11.0));
+        let wp = [a, b, c];
+        let (ctrl, _) = control_polygon(&wp, &[0, 0, 0], &SplineConfig::default());
+        let curve = BSpline::clamped_uniform(&ctrl).unwrap();
+        let table = curve.arc_table();
+        let samples = curve.samples_from_table(&table, 0.01);
+        let dir = |p: Point, q: Point| (q.y - p.y).atan2(q.x - p.x);
+        let (first, second) = (dir(a, b), dir(b, c));
+        let (mut on_first, mut on_second, mut turning) = (0, 0, 0);
+        for smp in &samples {
+            let span = &table.spans[table.spans.partition_point(|sp| sp.s_b < smp.s_m).min(table.spans.len() - 1)];
+            match span.line_heading() {
+                Some(_) => {
+                    assert_eq!(smp.curvature_per_m, Some(0.0), "at s = {}", smp.s_m);
+                    let near = |h: f64| (smp.heading_rad - h).abs() < 1e-12;
+                    assert!(near(first) || near(second), "heading {} at s = {}", smp.heading_rad, smp.s_m);
+                    if near(first) { on_first += 1 } else { on_second += 1 }
+                }
+                None => {
+                    turning += 1;
+                    assert!(smp.curvature_per_m.is_some_and(|k| k != 0.0), "at s = {}", smp.s_m);
+                }
+            }
+        }
+        assert!(on_first > 100 && on_second > 100 && turning > 10, "{on_first} / {on_second} / {turning}");
+    }
 
     #[test]
     fn an_arc_table_built_in_halves_agrees_with_one_built_whole() {
