@@ -664,3 +664,27 @@ fn bench_plan_runs_the_chosen_search_and_refuses_an_unknown_one() {
     let err = run_err(&["bench", "plan", "--sizes", "64", "--algo", "dijkstar"]);
     assert!(err.contains("--algo") && err.contains("dijkstra") && err.contains("jps"), "{err}");
 }
+
+#[test]
+fn a_route_that_starts_at_its_goal_reports_zeros_not_negative_zeros() {
+    // The standard library's float sum starts from −0, so an empty sum (the length of a
+    // one-point path, its turns, its cost) printed as "-0.00" and went into the JSON as -0.0.
+    let dir = scratch("zero-route");
+    let map = dir.join("one.map");
+    std::fs::write(&map, "type octile\nheight 1\nwidth 1\nmap\n.\n").expect("write map");
+    let map = map.to_str().expect("utf-8 path");
+    for json in [false, true] {
+        let mut cmd = amrplan();
+        cmd.args(["plan", "--map", map, "--start", "0,0", "--goal", "0,0"]);
+        if json {
+            cmd.arg("--json");
+        }
+        let out = cmd.output().expect("run amrplan");
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = String::from_utf8(out.stdout).expect("utf-8 output");
+        assert!(text.contains("leg") || text.contains("\"stages\""), "{text}");
+        for bad in ["-0.0", "-0."] {
+            assert!(!text.contains(bad), "'{bad}' in the output of a zero-length route:\n{text}");
+        }
+    }
+}

@@ -219,7 +219,7 @@ pub struct Turns {
 pub fn turns(points: &[Vec2]) -> Turns {
     let angles = turning_angles(points);
     let interior = points.len().saturating_sub(2);
-    let total: f64 = angles.iter().sum();
+    let total = crate::geom::sum(angles.iter().copied());
     let (mut turning_sum, mut turning) = (0.0, 0usize);
     for &t in angles.iter().filter(|&&t| t > TURN_EPS_RAD) {
         turning_sum += t;

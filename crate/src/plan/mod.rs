@@ -260,7 +260,7 @@ impl Plan {
     /// # Units
     /// Cells.
     pub fn cost(&self) -> f64 {
-        self.legs.iter().map(|l| l.search.path.cost).sum()
+        crate::geom::sum(self.legs.iter().map(|l| l.search.path.cost))
     }
 }
 

@@ -329,7 +329,7 @@ impl LegsView<'_> {
     }
 
     fn cost(&self) -> f64 {
-        self.legs.iter().map(|l| l.search.path.cost).sum()
+        crate::geom::sum(self.legs.iter().map(|l| l.search.path.cost))
     }
 }
 

@@ -145,7 +145,7 @@ impl TebLeg {
 }
 
 fn length_m(path: &[Point]) -> f64 {
-    path.windows(2).map(|w| (w[1] - w[0]).length()).sum()
+    crate::geom::sum(path.windows(2).map(|w| (w[1] - w[0]).length()))
 }
 
 /// The path from its start to `length_m` along it (the point there interpolated on its segment).

@@ -177,7 +177,7 @@ pub fn segment_risk_cost(map: &CostMap, a: Cell, b: Cell) -> f64 {
 /// # Units
 /// Cells.
 pub fn cell_path_length(cells: &[Cell]) -> f64 {
-    cells.windows(2).map(|w| ((w[1].x - w[0].x) as f64).hypot((w[1].y - w[0].y) as f64)).sum()
+    crate::geom::sum(cells.windows(2).map(|w| ((w[1].x - w[0].x) as f64).hypot((w[1].y - w[0].y) as f64)))
 }
 
 /// Whether P2 = `path[m]` drops between P1 = `path[a]` and P3 = `path[b]` (`[a, m, b]`): P1 sees
@@ -346,7 +346,7 @@ pub fn segment_cost(map: &CostMap, a: Cell, b: Cell) -> f64 {
 /// # Units
 /// Cells of path length.
 pub fn cells_risk_cost(map: &CostMap, cells: &[Cell]) -> f64 {
-    cells.windows(2).map(|w| segment_cost(map, w[0], w[1])).sum()
+    crate::geom::sum(cells.windows(2).map(|w| segment_cost(map, w[0], w[1])))
 }
 
 #[cfg(test)]

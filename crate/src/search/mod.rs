@@ -270,7 +270,8 @@ pub enum SearchError {
     },
     /// The search exhausted the region reachable from the start without meeting the goal.
     #[error(
-        "the goal {goal} cannot be reached from {start}: {explored} cells were explored and none leads to it; check for walls or a too wide inner zone between them"
+        "the goal {goal} cannot be reached from {start}: {explored} {} explored and none leads to it; check for walls or a too wide inner zone between them",
+        if *explored == 1 { "cell was" } else { "cells were" }
     )]
     Unreachable {
         /// Start cell.
@@ -655,18 +656,16 @@ pub fn path_cost(map: &CostMap, cells: &[Cell]) -> f64 {
 }
 
 fn cells_cost(cells: &[Cell], k: impl Fn(Cell) -> f64) -> f64 {
-    cells
-        .windows(2)
-        .map(|w| {
-            let diagonal = w[0].x != w[1].x && w[0].y != w[1].y;
-            (if diagonal { std::f64::consts::SQRT_2 } else { 1.0 }) + k(w[1])
-        })
-        .sum()
+    crate::geom::sum(cells.windows(2).map(|w| {
+        let diagonal = w[0].x != w[1].x && w[0].y != w[1].y;
+        (if diagonal { std::f64::consts::SQRT_2 } else { 1.0 }) + k(w[1])
+    }))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::OccupancyGrid;
 
     #[test]
     fn corners_and_segments_invert_each_other() {
@@ -684,5 +683,16 @@ mod tests {
         assert!(err.to_string().contains("0 ≤ x < 4"), "{err}");
         let err = SearchError::Unreachable { start: Cell::new(0, 0), goal: Cell::new(1, 1), explored: 12 };
         assert!(err.to_string().contains("12 cells were explored"), "{err}");
+        let walled = OccupancyGrid::from_picture(
+            "
+            .#.
+            ##.
+            ...
+        ",
+        )
+        .unwrap();
+        let err = find_path(&CostMap::uniform(&walled), Cell::new(0, 0), Cell::new(2, 2), &SearchConfig::default())
+            .expect_err("the start is walled in");
+        assert!(err.to_string().contains(": 1 cell was explored and"), "{err}");
     }
 }

@@ -71,7 +71,7 @@ impl Band {
     /// # Units
     /// Seconds.
     pub fn total_time_s(&self) -> f64 {
-        self.dts_s.iter().sum()
+        crate::geom::sum(self.dts_s.iter().copied())
     }
 
     /// A band along `path` from `start` to `goal`: poses every `dt_ref · max_vel_x` metres of arc
