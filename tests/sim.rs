@@ -586,3 +586,49 @@ fn fig11_teb_commands_twice_as_smooth_within_five_percent_of_the_time() {
         assert!(a.time_s <= 1.05 * b.time_s, "{name}");
     }
 }
+
+/// A corridor 3 m long and 1.2 m wide, closed at both ends, at 0.1 m per cell.
+fn closed_corridor(goal: Cell, stall_timeout_s: f64) -> SimSetup {
+    let row = |inner: char| format!("#{}#", inner.to_string().repeat(28));
+    let mut pic = vec!["#".repeat(30)];
+    pic.extend((0..12).map(|_| row('.')));
+    pic.push("#".repeat(30));
+    let map = OccupancyGrid::from_picture(&pic.join("\n")).unwrap();
+    let mut config = amrplan::sim::SimConfig::default();
+    config.robot.footprint = Footprint::Circle { radius_m: 0.1 };
+    config.planner.risk = amrplan::risk::RiskConfig::NONE;
+    config.stall_timeout_s = stall_timeout_s;
+    SimSetup {
+        frame: GridFrame::new(0.1, map.height()),
+        map,
+        start: Cell::new(3, 6),
+        goals: vec![goal],
+        unknown: vec![],
+        moving: vec![],
+        config,
+    }
+}
+
+#[test]
+fn a_robot_kept_from_its_goal_stops_as_stuck_and_says_why() {
+    // The goal's cell touches the end wall: the footprint there is 0.1 m from it, while the TEB
+    // keeps min_obstacle_dist (0.5 m by default) from every obstacle, so the band never closes
+    // in. Without the stall test the robot dithered short of it until the time limit.
+    let (out, rec) = run(&closed_corridor(Cell::new(28, 6), 20.0));
+    assert_eq!((out.status.as_str(), out.goals_reached, out.collisions), ("stuck", 0, 0), "{out:?}");
+    assert!(out.message.contains("min_obstacle_dist") && out.message.contains("G1"), "{}", out.message);
+    // It stops within the timeout after its last progress, long before the 300 s limit.
+    assert!(out.time_s < 60.0, "{out:?}");
+    let stuck_at = rec.events.iter().find_map(|e| match e {
+        Event::Stuck { t_s, goal: 0, .. } => Some(*t_s),
+        _ => None,
+    });
+    assert!(stuck_at.is_some_and(|t| t >= 20.0), "{:?}", rec.events.last());
+    // The same goal moved away from the end wall, in the middle of the corridor, is reached.
+    let (out, _) = run(&closed_corridor(Cell::new(20, 6), 20.0));
+    assert_eq!(out.status, "completed", "{out:?}");
+    // A timeout of 0 never stops a run for lack of progress: the time limit does.
+    let mut sim = Simulation::new(&closed_corridor(Cell::new(28, 6), 0.0)).unwrap();
+    let out = sim.run_to_end(90.0).unwrap();
+    assert_eq!(out.status, "timeout", "{out:?}");
+}

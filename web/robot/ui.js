@@ -38,7 +38,9 @@ export function showSummary() {
   d.finished = String(sm.finished);
   const rate = st.perf.wallMs > 0 ? st.perf.simS / (st.perf.wallMs / 1000) : 0;
   const text = `${o.controller.toUpperCase()} · ${o.status.replace('_', ' ')}${st.error ? ' — ' + st.error : o.status !== 'running' ? ' — ' + o.message : ''}`;
-  setStatus(text, !!st.error || o.status === 'goal_unreachable' || o.collisions > 0);
+  // Every end but "completed" is a failure the user must see: unreachable, stuck, out of time.
+  const failed = o.status !== 'running' && o.status !== 'completed';
+  setStatus(text, !!st.error || failed || o.collisions > 0);
   const cells = [
     ['goals', `${o.goals_reached} / ${o.goals_total}`], ['time', `${o.time_s.toFixed(1)} s`],
     ['distance', `${o.distance_m.toFixed(2)} m`], ['min clearance', `${Number.isFinite(o.min_clearance_m) ? o.min_clearance_m.toFixed(3) : '∞'} m`],

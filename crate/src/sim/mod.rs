@@ -227,6 +227,15 @@ pub struct SimConfig {
     /// How long the robot waits, stopped, for a path to open before the goal is declared
     /// unreachable, s (default 3).
     pub unreachable_patience_s: f64,
+    /// How long the robot may drive without getting [`SimConfig::stall_progress_m`] closer to
+    /// its goal along the global path before the run stops as [`Status::Stuck`], s (default 30;
+    /// 0: never). A robot that cannot close in on its goal (one nearer a wall than the TEB's
+    /// `min_obstacle_dist`, or boxed in) would otherwise dither until the time limit. move_base
+    /// has the like in `oscillation_timeout` (off there: a real robot waits for its operator; a
+    /// simulation must end, and say why).
+    pub stall_timeout_s: f64,
+    /// How much the path left to the goal must shrink to count as progress, m (default 0.1).
+    pub stall_progress_m: f64,
     /// The safety check stops forward motion whose arc, over the braking distance, would bring
     /// the footprint closer than this to a sensed obstacle, m (default 0.02).
     pub safety_margin_m: f64,
@@ -254,6 +263,8 @@ impl Default for SimConfig {
             start_heading_rad: 0.0,
             goal_headings_rad: Vec::new(),
             unreachable_patience_s: 3.0,
+            stall_timeout_s: 30.0,
+            stall_progress_m: 0.1,
             safety_margin_m: 0.02,
             record_bands: true,
         }
@@ -285,6 +296,12 @@ impl SimConfig {
         }
         if !(self.unreachable_patience_s.is_finite() && self.unreachable_patience_s >= 0.0) {
             return cfg("unreachable_patience_s", "a time ≥ 0 s");
+        }
+        if !(self.stall_timeout_s.is_finite() && self.stall_timeout_s >= 0.0) {
+            return cfg("stall_timeout_s", "a time ≥ 0 s (0: never stop for lack of progress)");
+        }
+        if !pos(self.stall_progress_m) {
+            return cfg("stall_progress_m", "a positive distance in metres");
         }
         if !(self.safety_margin_m.is_finite() && self.safety_margin_m >= 0.0) {
             return cfg("safety_margin_m", "a distance ≥ 0 m");
@@ -402,6 +419,9 @@ pub enum Status {
     Completed,
     /// A goal has no path on the robot's map; the robot stopped.
     GoalUnreachable,
+    /// The robot made no progress towards its goal for [`SimConfig::stall_timeout_s`]; it
+    /// stopped, and the message says what is known of why.
+    Stuck,
     /// [`Simulation::run_to_end`] ran out of time first.
     Timeout,
     /// [`Simulation::run_to_end_within`] spent its step budget before the run finished.
@@ -415,6 +435,7 @@ impl Status {
             Status::Running => "running",
             Status::Completed => "completed",
             Status::GoalUnreachable => "goal_unreachable",
+            Status::Stuck => "stuck",
             Status::Timeout => "timeout",
             Status::BudgetExhausted => "budget_exhausted",
         }
@@ -427,7 +448,8 @@ impl Status {
 /// Seconds and metres.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SimOutcome {
-    /// Final status: "completed", "goal_unreachable", "timeout" or "running".
+    /// Final status: "completed", "goal_unreachable", "stuck", "timeout", "budget_exhausted" or
+    /// "running".
     pub status: String,
     /// A sentence for people (which goal was unreachable and why, ...).
     pub message: String,
@@ -482,6 +504,10 @@ pub struct Simulation {
     message: String,
     next_scan_s: f64,
     no_path_since: Option<f64>,
+    /// The least path length left to the current goal seen since the last progress (reset to
+    /// the new path's at every replan), m, and when it last shrank by `stall_progress_m`, s.
+    progress_left_m: f64,
+    progress_at_s: f64,
     pending_replan: Option<ReplanReason>,
     safety_active: bool,
     in_contact: bool,
@@ -587,6 +613,8 @@ impl Simulation {
             message: String::new(),
             next_scan_s: 0.0,
             no_path_since: None,
+            progress_left_m: f64::INFINITY,
+            progress_at_s: 0.0,
             pending_replan: Some(ReplanReason::NewGoal),
             safety_active: false,
             in_contact: false,
@@ -883,6 +911,7 @@ impl Simulation {
             self.mission.advance();
             self.path = None;
             self.teb.reset();
+            (self.progress_left_m, self.progress_at_s) = (f64::INFINITY, t);
             if self.mission.is_done() {
                 self.status = Status::Completed;
                 self.message = format!("all {} goals reached", self.mission.goals.len());
@@ -932,6 +961,16 @@ impl Simulation {
                 self.tracking_sum += tracking;
                 self.tracking_n += 1;
             }
+            let left = path.length_m() - self.s_progress;
+            if left < self.progress_left_m - self.cfg.stall_progress_m {
+                (self.progress_left_m, self.progress_at_s) = (left, self.time_s);
+            }
+        }
+        if self.status == Status::Running
+            && self.cfg.stall_timeout_s > 0.0
+            && self.time_s - self.progress_at_s >= self.cfg.stall_timeout_s
+        {
+            self.stop_stuck();
         }
         let wheels = self.cfg.robot.wheels(cmd);
         self.smooth.push(cmd.omega_radps, dt_s);
@@ -952,6 +991,37 @@ impl Simulation {
             candidates: if self.cfg.record_bands { self.teb.take_candidates() } else { Vec::new() },
         });
         Ok(())
+    }
+
+    /// Ends the run as [`Status::Stuck`], with what is known of why: a goal nearer an obstacle
+    /// than the TEB's `min_obstacle_dist` is one the band is kept away from.
+    fn stop_stuck(&mut self) {
+        let Some(goal) = self.mission.current().copied() else { return };
+        let index = self.mission.index();
+        let left = self.path.as_ref().map_or(f64::NAN, |p| p.length_m() - self.s_progress);
+        let fp = self.cfg.robot.footprint;
+        let heading = goal.heading_rad.unwrap_or(self.pose.theta_rad);
+        let clearance = fp.clearance_m(self.belief.field(), Pose { pos: goal.position, theta_rad: heading });
+        let need = self.teb_cfg.min_obstacle_dist;
+        let why = if clearance < need {
+            format!(
+                "; the robot's footprint at G{} is {clearance:.2} m from an obstacle, closer than the TEB's min_obstacle_dist ({need:.2} m), which keeps the band away from it: move G{} into the open or lower min_obstacle_dist",
+                index + 1,
+                index + 1
+            )
+        } else {
+            " (boxed in, or swaying between two ways round an obstacle)".to_string()
+        };
+        let message = format!(
+            "stuck: no progress towards G{} ({}, {}) for {} s, {left:.2} m of path left{why}",
+            index + 1,
+            goal.cell.x,
+            goal.cell.y,
+            crate::geom::ShownNumber(self.cfg.stall_timeout_s)
+        );
+        self.status = Status::Stuck;
+        self.message = message.clone();
+        self.recording.events.push(Event::Stuck { t_s: self.time_s, goal: index, message });
     }
 
     /// Whether (and why) the global path must be planned again this tick.
@@ -1007,6 +1077,8 @@ impl Simulation {
                 if reason != ReplanReason::NewGoal {
                     self.replans += 1;
                 }
+                // Progress is measured along the path being followed: a detour is no stall.
+                self.progress_left_m = path.length_m() - self.s_progress;
                 self.path = Some(path);
                 self.teb.reset();
                 self.no_path_since = None;

@@ -96,6 +96,15 @@ pub enum Event {
         /// The search's message.
         message: String,
     },
+    /// The robot made no progress towards its goal for the stall timeout; the mission stops.
+    Stuck {
+        /// Time, s.
+        t_s: f64,
+        /// 0-based goal index.
+        goal: usize,
+        /// What is known of why.
+        message: String,
+    },
     /// The footprint started to overlap a true obstacle.
     Collision {
         /// Time, s.
