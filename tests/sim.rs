@@ -632,3 +632,32 @@ fn a_robot_kept_from_its_goal_stops_as_stuck_and_says_why() {
     let out = sim.run_to_end(90.0).unwrap();
     assert_eq!(out.status, "timeout", "{out:?}");
 }
+
+#[test]
+fn misspelled_keys_of_a_scenarios_sim_block_and_obstacles_are_named_not_dropped() {
+    // Read like the settings: before, serde's defaults took the place of every key it did not
+    // know, so a mistyped obstacle became one at the origin that never moved.
+    let scenario = |extra: &str| {
+        let text = format!(r#"{{"map": "......\n......\n......", "start": [0, 1], "goals": [[5, 1]]{extra}}}"#);
+        SimSetup::from_scenario(&parse_scenario(&text).unwrap())
+    };
+    assert!(scenario("").is_ok());
+    let cases = [
+        (r#", "sim": {"dt_ss": 0.1}"#, ["\"sim\"", "dt_ss", "did you mean `dt_s`"]),
+        (
+            r#", "dynamic_obstacles": [{"start_m": [0.1, 0.1], "radius_m": 0.1}, {"position": [1, 1]}]"#,
+            ["dynamic_obstacles", "entry 2", "start_m"],
+        ),
+        (r#", "unknown_obstacles": [{"cellz": [[2, 1]]}]"#, ["unknown_obstacles", "cellz", "did you mean `cells`"]),
+        (r#", "unknown_obstacles": [{"rect": [2, 0, 0, 3]}]"#, ["unknown_obstacles", "entry 1", "needs cells"]),
+    ];
+    for (extra, words) in cases {
+        let err = scenario(extra).expect_err(extra).to_string();
+        for w in words {
+            assert!(err.contains(w), "{extra}: '{w}' not in: {err}");
+        }
+    }
+    // Optional fields that are left out when unset are still known keys.
+    let ok = r#", "dynamic_obstacles": [{"start_m": [0.1, 0.1], "radius_m": 0.1, "stop_s": 3}], "unknown_obstacles": [{"rect": [2, 0, 1, 1], "cells": [[3, 2]]}]"#;
+    assert!(scenario(ok).is_ok(), "{:?}", scenario(ok).err());
+}

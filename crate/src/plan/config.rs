@@ -174,6 +174,28 @@ impl PlannerConfig {
     }
 }
 
+/// Reads `value` as a `T` as strictly as the settings: a key that `T` does not have is an error
+/// naming it (and the closest known key), never silently dropped. For the parts of a scenario
+/// outside the settings schema (its `"sim"` block, its obstacle lists); the known keys come from
+/// `T`'s own serialisation, as in [`PlannerConfig::from_value`], plus `optional`: the top-level
+/// fields `T` leaves out when they are unset.
+pub fn read_strict<T: serde::de::DeserializeOwned + Serialize>(
+    value: &Value,
+    optional: &[&str],
+) -> Result<T, SettingsError> {
+    let typed: T = serde_json::from_value(value.clone())
+        .map_err(|e| SettingsError::Value { path: String::new(), message: e.to_string() })?;
+    let mut written = serde_json::to_value(&typed)
+        .map_err(|e| SettingsError::Value { path: String::new(), message: e.to_string() })?;
+    if let Value::Object(fields) = &mut written {
+        for &k in optional {
+            fields.entry(k).or_insert(Value::Null);
+        }
+    }
+    check_keys(value, &written, "")?;
+    Ok(typed)
+}
+
 /// Names where a value was refused: the first stage, then the first field in it, whose value alone
 /// fails to read (two levels, which is where every setting lives), with serde's message.
 fn locate(value: &Value, whole: serde_json::Error) -> SettingsError {

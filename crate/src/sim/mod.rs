@@ -72,7 +72,8 @@ use crate::geom::{Cell, Point, Pose};
 use crate::grid::{GridFrame, OccupancyGrid};
 use crate::io::scenario::{Scenario, ScenarioError};
 use crate::limits::{LimitError, Limits};
-use crate::plan::{PlanError, PlannerConfig};
+use crate::plan::config::read_strict;
+use crate::plan::{PlanError, PlannerConfig, SettingsError};
 use crate::robot::{RobotConfig, RobotError, Twist, integrate_arc};
 use crate::teb::{TebConfig, TebError, TebInput};
 use belief::Belief;
@@ -370,9 +371,11 @@ impl SimSetup {
         let map = s.grid_with(limits)?;
         let start = s.start.ok_or(SimError::NoStart)?;
         s.check_points(&map)?;
-        let bad = |what| move |e: serde_json::Error| SimError::Settings { what, message: e.to_string() };
+        // Read as strictly as the settings: a misspelled key is named, not dropped for a default
+        // (a mistyped obstacle field would otherwise put the obstacle at the origin, unmoving).
+        let bad = |what| move |e: SettingsError| SimError::Settings { what, message: e.to_string() };
         let mut config: SimConfig = match s.extra.get("sim") {
-            Some(v) => serde_json::from_value(v.clone()).map_err(bad("\"sim\""))?,
+            Some(v) => read_strict(v, &[]).map_err(bad("\"sim\""))?,
             None => SimConfig::default(),
         };
         if !s.settings.is_null() {
@@ -386,15 +389,26 @@ impl SimSetup {
         let unknown = s
             .unknown_obstacles
             .iter()
-            .map(|v| serde_json::from_value(v.clone()))
-            .collect::<Result<Vec<UnknownObstacle>, _>>()
-            .map_err(bad("unknown_obstacles"))?;
+            .enumerate()
+            .map(|(i, v)| {
+                let o: UnknownObstacle =
+                    read_strict(v, &["rect", "cells"]).map_err(|e| in_list("unknown_obstacles", i, e))?;
+                if o.cell_list().is_empty() {
+                    let message = format!(
+                        "entry {}: an unknown obstacle needs cells: \"rect\": [x, y, width, height] (width and height ≥ 1) or \"cells\": [[x, y], ...]",
+                        i + 1
+                    );
+                    return Err(SimError::Settings { what: "unknown_obstacles", message });
+                }
+                Ok(o)
+            })
+            .collect::<Result<Vec<UnknownObstacle>, _>>()?;
         let moving = s
             .dynamic_obstacles
             .iter()
-            .map(|v| serde_json::from_value(v.clone()))
-            .collect::<Result<Vec<MovingObstacle>, _>>()
-            .map_err(bad("dynamic_obstacles"))?;
+            .enumerate()
+            .map(|(i, v)| read_strict(v, &["stop_s"]).map_err(|e| in_list("dynamic_obstacles", i, e)))
+            .collect::<Result<Vec<MovingObstacle>, _>>()?;
         let res = s.resolution_m.unwrap_or(DEFAULT_RESOLUTION_M);
         let mut frame = GridFrame::new(res, map.height());
         if let Some([x, y]) = s.origin_m {
@@ -402,6 +416,11 @@ impl SimSetup {
         }
         Ok(Self { map, frame, start, goals: s.goals.clone(), unknown, moving, config })
     }
+}
+
+/// A scenario list entry that does not read, with its list and 1-based position.
+fn in_list(what: &'static str, index: usize, e: SettingsError) -> SimError {
+    SimError::Settings { what, message: format!("entry {}: {e}", index + 1) }
 }
 
 /// The most ticks [`Simulation::run_to_end_within`] spends braking the robot to rest once the run
