@@ -688,3 +688,27 @@ fn a_route_that_starts_at_its_goal_reports_zeros_not_negative_zeros() {
         }
     }
 }
+
+#[test]
+fn sim_names_the_map_file_it_means() {
+    let dir = scratch("sim-map-file");
+    std::fs::write(dir.join("room.map"), "type octile\nheight 3\nwidth 6\nmap\n......\n......\n......\n").expect("map");
+    std::fs::write(dir.join("broken.map"), "......\n..x...\n").expect("map");
+    let run = |scenario: &str| {
+        let path = dir.join("s.json");
+        std::fs::write(&path, scenario).expect("scenario");
+        let out = amrplan().args(["sim", path.to_str().expect("utf-8 path")]).output().expect("run amrplan");
+        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    // A file name where the map text goes: said as such, with the form that refers to a file.
+    let (code, err) = run(r#"{"map": "room.map", "start": [0, 1], "goals": [[5, 1]]}"#);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("'room.map'") && err.contains(r#""map": {"file": "room.map"}"#), "{err}");
+    // The same file referred to properly runs.
+    let (code, err) = run(r#"{"map": {"file": "room.map"}, "resolution_m": 0.5, "start": [0, 1], "goals": [[5, 1]]}"#);
+    assert_eq!(code, Some(0), "{err}");
+    // A map file that does not read is named by its own path (its line numbers are its own).
+    let (code, err) = run(r#"{"map": {"file": "broken.map"}, "start": [0, 0], "goals": [[5, 0]]}"#);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("broken.map: line 2") && err.contains("'x'"), "{err}");
+}

@@ -5,10 +5,10 @@
 use crate::args::Args;
 use crate::limits_opt::{self, read_file_within};
 use crate::out::outln;
-use amrplan::io::scenario::{MapSource, Scenario, parse_scenario_with};
+use amrplan::io::scenario::{MapSource, Scenario, ScenarioError, parse_scenario_with};
 use amrplan::limits::Limits;
 use amrplan::sim::control::{Controller, TebCommand};
-use amrplan::sim::{SimOutcome, SimSetup, Simulation};
+use amrplan::sim::{SimError, SimOutcome, SimSetup, Simulation};
 use std::path::Path;
 use std::time::Instant;
 
@@ -18,17 +18,30 @@ const SWITCHES: &[&str] = &["json", "compare", "bench"];
 const USAGE: &str = "amrplan sim SCENARIO.json [--controller teb|preview] [--json] [--record FILE] \
 [--seed N] [--dt S] [--max-time S] [--max-cells N] [--max-goals N] | --compare | --bench [--steps N]";
 
-/// Reads a scenario file and loads a `{"file": ...}` map from beside it, both within `limits`.
-pub fn load_scenario(path: &str, limits: &Limits) -> Result<Scenario, String> {
+/// Reads a scenario file and loads a `{"file": ...}` map from beside it, both within `limits`;
+/// returns the scenario and the map file's path when it came from one.
+pub fn load_scenario(path: &str, limits: &Limits) -> Result<(Scenario, Option<String>), String> {
     let text = read_file_within(path, limits)?;
     let mut s = parse_scenario_with(&text, limits).map_err(|e| format!("{path}: {e}"))?;
-    if let MapSource::File { file } = &s.map {
-        let dir = Path::new(path).parent().unwrap_or(Path::new("."));
-        let map_path = dir.join(file);
-        let map_text = read_file_within(&map_path.to_string_lossy(), limits)?;
-        s.resolve_map(map_text);
+    let dir = Path::new(path).parent().unwrap_or(Path::new("."));
+    match &s.map {
+        MapSource::File { file } => {
+            let map_path = dir.join(file).to_string_lossy().into_owned();
+            let map_text = read_file_within(&map_path, limits)?;
+            s.resolve_map(map_text);
+            Ok((s, Some(map_path)))
+        }
+        // A string is the map itself; one that names a file beside the scenario was meant as
+        // {"file": ...}. Said so here, where the file can be seen, instead of "'s' is not a map
+        // character" from the picture reader.
+        MapSource::Text(t) if !t.trim().is_empty() && !t.trim().contains('\n') && dir.join(t.trim()).is_file() => {
+            let name = t.trim();
+            Err(format!(
+                "{path}: \"map\" is the text '{name}', the name of a file beside the scenario; a string there is the map itself, so to use the file write \"map\": {{\"file\": \"{name}\"}}"
+            ))
+        }
+        MapSource::Text(_) => Ok((s, None)),
     }
-    Ok(s)
 }
 
 fn parse_controller(text: &str) -> Result<Controller, String> {
@@ -37,8 +50,12 @@ fn parse_controller(text: &str) -> Result<Controller, String> {
 
 fn setup(args: &Args, limits: &Limits) -> Result<SimSetup, String> {
     let path = args.positional.first().ok_or_else(|| format!("a scenario file is required\nusage: {USAGE}"))?;
-    let scenario = load_scenario(path, limits)?;
-    let mut setup = SimSetup::from_scenario_with(&scenario, limits).map_err(|e| e.to_string())?;
+    let (scenario, map_path) = load_scenario(path, limits)?;
+    let mut setup = SimSetup::from_scenario_with(&scenario, limits).map_err(|e| match (&e, &map_path) {
+        // A map file that does not read is named with its own path: the line numbers are its.
+        (SimError::Scenario(ScenarioError::Map(message)), Some(map)) => format!("{map}: {message}"),
+        _ => e.to_string(),
+    })?;
     if let Some(c) = args.get("controller") {
         setup.config.controller = parse_controller(c)?;
     }
