@@ -712,3 +712,17 @@ fn sim_names_the_map_file_it_means() {
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("broken.map: line 2") && err.contains("'x'"), "{err}");
 }
+
+#[test]
+fn table1_runs_from_any_directory() {
+    // Its two Fig. 10 maps are built into the binary; they were read relative to the working
+    // directory, so the command failed anywhere but the repository's root.
+    let dir = scratch("table1-elsewhere");
+    let out = amrplan().args(["table1", "--json"]).current_dir(&dir).output().expect("run amrplan");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).expect("utf-8 output");
+    for map in ["fig10a-three-obstacles", "fig10b-two-obstacles"] {
+        let rows = text.lines().filter(|l| l.contains(&format!("\"map\":\"{map}\""))).count();
+        assert!(rows >= 6, "{rows} rows for {map}:\n{text}");
+    }
+}

@@ -19,7 +19,7 @@
 //! [`amrplan::metrics`]. Times are the stages that produce the row's path (µs, median of
 //! several runs, risk map excluded).
 
-use crate::args::{Args, read_file};
+use crate::args::Args;
 use crate::out::outln;
 use crate::plan_cmd::{DEFAULT_RESOLUTION_M, apply_options};
 use amrplan::geom::Cell;
@@ -32,8 +32,13 @@ use amrplan::search::{Algorithm, Heuristic, SearchConfig};
 use serde::Serialize;
 use std::time::Instant;
 
-/// The maps of the table: the project's drawings of the paper's Fig. 10.
-const MAPS: [&str; 2] = ["maps/fig10a-three-obstacles.map", "maps/fig10b-two-obstacles.map"];
+/// The maps of the table: the project's drawings of the paper's Fig. 10, as (name, text). Built
+/// into the binary, so `amrplan table1` gives the same table from any directory (it read them
+/// relative to the working directory, and failed outside the repository).
+const MAPS: [(&str, &str); 2] = [
+    ("fig10a-three-obstacles", include_str!("../../../../maps/fig10a-three-obstacles.map")),
+    ("fig10b-two-obstacles", include_str!("../../../../maps/fig10b-two-obstacles.map")),
+];
 
 /// Runs per row; the median time is reported.
 const RUNS: usize = 5;
@@ -117,13 +122,12 @@ fn ratio(a: &Report, base: &Report) -> Ratios {
     }
 }
 
-fn rows_for(map_path: &str, base: &PlannerConfig, resolution: f64) -> Result<Vec<Row>, String> {
-    let grid = movingai::parse_map(&read_file(map_path)?).map_err(|e| format!("{map_path}: {e}"))?;
+fn rows_for((name, text): (&str, &str), base: &PlannerConfig, resolution: f64) -> Result<Vec<Row>, String> {
+    let grid = movingai::parse_map(text).map_err(|e| format!("maps/{name}.map: {e}"))?;
     let frame = GridFrame::new(resolution, grid.height());
     let (start, goal) = (Cell::new(0, 0), Cell::new(grid.width() as i32 - 1, grid.height() as i32 - 1));
     let t0 = Instant::now();
     let mut clock = move || t0.elapsed().as_secs_f64() * 1e6;
-    let name = std::path::Path::new(map_path).file_stem().map_or(map_path.to_string(), |s| s.to_string_lossy().into());
     let traditional = PlannerConfig {
         risk: RiskConfig::NONE,
         search: SearchConfig {
@@ -195,7 +199,7 @@ fn rows_for(map_path: &str, base: &PlannerConfig, resolution: f64) -> Result<Vec
         .map(|(method, metrics, max_k)| {
             let paper = paper_row(method);
             Row {
-                map: name.clone(),
+                map: name.to_string(),
                 method,
                 label: label(method),
                 ratio: ratio(&metrics, &base_report),
