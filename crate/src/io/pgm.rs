@@ -285,6 +285,7 @@ pub fn parse_map_yaml(text: &str) -> Result<MapYaml, PgmError> {
     let mut free_thresh = (0usize, 0.196);
     let mut negate = false;
     let mut mode = MapMode::Trinary;
+    let mut seen: Vec<(&str, usize)> = Vec::new();
     let mut lines = entries.iter().map(|(n, l)| (*n, l.as_str())).peekable();
     while let Some((n, line)) = lines.next() {
         let trimmed = line.trim();
@@ -300,6 +301,11 @@ pub fn parse_map_yaml(text: &str) -> Result<MapYaml, PgmError> {
         let (key, value) =
             trimmed.split_once(':').ok_or_else(|| yaml_err(n, format!("'{trimmed}' is not a 'key: value' line")))?;
         let (key, value) = (key.trim(), unquote(value.trim()));
+        // A key given twice is refused, as YAML requires, rather than the last one winning.
+        if let Some(&(_, first)) = seen.iter().find(|(k, _)| *k == key) {
+            return Err(yaml_err(n, format!("'{key}' is given twice (first on line {first}); keep one")));
+        }
+        seen.push((key, n));
         match key {
             "image" => {
                 if value.is_empty() {
@@ -571,6 +577,18 @@ pub fn write_map_yaml(image: &str, frame: &GridFrame) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_key_given_twice_is_refused_with_both_lines() {
+        let err = parse_map_yaml("image: a.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nresolution: 0.2\n").unwrap_err();
+        assert_eq!(
+            err,
+            PgmError::Yaml { line: 4, message: "'resolution' is given twice (first on line 2); keep one".into() }
+        );
+        let err = parse_map_yaml("{image: a.pgm, resolution: 0.1, image: b.pgm}").unwrap_err();
+        assert!(err.to_string().contains("'image' is given twice"), "{err}");
+        assert!(parse_map_yaml("image: a.pgm\nresolution: 0.1\n").is_ok());
+    }
 
     #[test]
     fn comments_everywhere_in_the_header() {

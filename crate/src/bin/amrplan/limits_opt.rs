@@ -82,7 +82,9 @@ pub fn read_map(path: &str, limits: &Limits) -> Result<(OccupancyGrid, Option<Gr
     let meta = pgm::parse_map_yaml(&yaml).map_err(|e| format!("{path}: {e}"))?;
     let dir = Path::new(path).parent().unwrap_or(Path::new("."));
     let image_path = dir.join(&meta.image).to_string_lossy().into_owned();
-    let image = read_bytes(&image_path, "PGM image", limits)?;
+    // Said with the YAML that names the image: the missing file is that file's business.
+    let image = read_bytes(&image_path, "PGM image", limits)
+        .map_err(|e| format!("{path}: its image '{}' (beside it): {e}", meta.image))?;
     let ros = pgm::load_ros_map_with(&meta, &image, limits).map_err(|e| format!("{image_path}: {e}"))?;
     Ok((ros.grid, Some(ros.frame)))
 }
