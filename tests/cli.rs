@@ -726,3 +726,29 @@ fn table1_runs_from_any_directory() {
         assert!(rows >= 6, "{rows} rows for {map}:\n{text}");
     }
 }
+
+#[test]
+fn settings_that_are_json_but_not_an_object_are_named_as_such() {
+    // It was taken for a file name: "cannot read '[1,2]'".
+    let dir = scratch("settings-kind");
+    let map = dir.join("m.map");
+    std::fs::write(&map, "type octile\nheight 2\nwidth 4\nmap\n....\n....\n").expect("map");
+    let map = map.to_str().expect("utf-8 path");
+    for v in ["[1, 2]", "42", "\"risk\"", "null"] {
+        let out = amrplan()
+            .args(["plan", "--map", map, "--start", "0,0", "--goal", "3,1", "--settings", v])
+            .output()
+            .expect("run amrplan");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{v}: {err}");
+        assert!(err.contains("settings are a JSON object like"), "{v}: {err}");
+    }
+    // A file of that name is still read as the file it is.
+    std::fs::write(dir.join("42"), r#"{"risk": {"inner_width": 0, "outer_width": 0}}"#).expect("settings");
+    let out = amrplan()
+        .current_dir(&dir)
+        .args(["plan", "--map", "m.map", "--start", "0,0", "--goal", "3,1", "--settings", "42"])
+        .output()
+        .expect("run amrplan");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}

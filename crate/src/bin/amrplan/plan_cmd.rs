@@ -368,7 +368,20 @@ pub fn run(argv: &[String]) -> Result<(), String> {
 /// Reads `--settings`: inline JSON (starting with `{`) or the path of a JSON file, in the one
 /// settings schema (`PlannerConfig`) the page, scenario files and links use.
 fn read_settings(v: &str, limits: &amrplan::limits::Limits) -> Result<PlannerConfig, String> {
-    let text = if v.trim_start().starts_with('{') { v.to_string() } else { limits_opt::read_file_within(v, limits)? };
+    let inline = v.trim_start();
+    let looks_like_json =
+        inline.starts_with(['[', '"']) || inline.parse::<f64>().is_ok() || ["true", "false", "null"].contains(&inline);
+    let text = if inline.starts_with('{') {
+        v.to_string()
+    } else if looks_like_json && !std::path::Path::new(v).is_file() {
+        // Inline JSON that is not an object: not a file name either.
+        return Err(format!(
+            "--settings {v}: settings are a JSON object like '{{\"risk\": {{\"inner_width\": 1}}}}', or the name of a file holding one"
+        ));
+    } else {
+        limits_opt::read_file_within(v, limits)
+            .map_err(|e| format!("--settings: {e} (give a JSON object or a file holding one)"))?
+    };
     PlannerConfig::from_json(&text).map_err(|e| format!("--settings: {e}"))
 }
 
