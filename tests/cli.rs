@@ -752,3 +752,31 @@ fn settings_that_are_json_but_not_an_object_are_named_as_such() {
         .expect("run amrplan");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+#[test]
+fn sim_keeps_its_outcome_when_the_recording_cannot_be_written() {
+    // The recording's file is opened before the run (a bad path fails at once) and written after
+    // the outcome is printed (a full disk loses the recording, not the result).
+    let scenario = format!("{}/maps/head-on.json", env!("CARGO_MANIFEST_DIR"));
+    let dir = scratch("sim-record");
+    let bad = dir.join("no-such-dir").join("rec.json");
+    let out = amrplan()
+        .args(["sim", &scenario, "--record", bad.to_str().expect("utf-8 path")])
+        .output()
+        .expect("run amrplan");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("cannot write") && err.contains("rec.json"), "{err}");
+    if std::path::Path::new("/dev/full").exists() {
+        let out = amrplan().args(["sim", &scenario, "--record", "/dev/full"]).output().expect("run amrplan");
+        let (text, err) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(text.contains("status: completed") && err.contains("cannot write /dev/full"), "{text}\n{err}");
+    } else {
+        eprintln!("skipped the full-device case: this system has no /dev/full");
+    }
+    // A seed out of range says what is accepted, in words.
+    let out = amrplan().args(["sim", &scenario, "--seed", "-1"]).output().expect("run amrplan");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("use a whole number from 0 to 18446744073709551615"), "{err}");
+}

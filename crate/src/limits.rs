@@ -314,7 +314,11 @@ impl CountRange {
             name: name.to_string(),
             value: text.to_string(),
             problem,
-            accepted: format!("use a whole number of {} from {} to {}", self.unit, self.min, self.max),
+            accepted: if self.unit.is_empty() {
+                format!("use a whole number from {} to {}", self.min, self.max)
+            } else {
+                format!("use a whole number of {} from {} to {}", self.unit, self.min, self.max)
+            },
         }
     }
 }

@@ -102,7 +102,7 @@ impl Args {
 
     /// `--name` as a seed: any whole number from 0 to 2^64 − 1.
     pub fn seed(&self, name: &str, default: u64) -> Result<u64, String> {
-        const ANY: CountRange = CountRange { min: 0, max: u64::MAX, unit: "(a seed)" };
+        const ANY: CountRange = CountRange { min: 0, max: u64::MAX, unit: "" };
         self.count(name, default, ANY)
     }
 

@@ -76,16 +76,26 @@ pub fn run(argv: &[String]) -> Result<(), String> {
     if args.has("compare") {
         return compare(&setup, max_time, &limits);
     }
+    // The recording's file is opened before the run, so a path that cannot be written fails at
+    // once instead of after the whole simulation.
+    let record = match args.get("record") {
+        Some(file) => Some((file, std::fs::File::create(file).map_err(|e| format!("cannot write {file}: {e}"))?)),
+        None => None,
+    };
     let mut sim = Simulation::new_within(&setup, &limits).map_err(|e| e.to_string())?;
     let out = sim.run_to_end(max_time).map_err(|e| e.to_string())?;
-    if let Some(file) = args.get("record") {
-        let json = serde_json::to_string(sim.recording()).map_err(|e| e.to_string())?;
-        std::fs::write(file, json).map_err(|e| format!("cannot write {file}: {e}"))?;
-    }
+    // The outcome is printed first: a recording that then fails to write loses only itself.
     if args.has("json") {
         outln!("{}", serde_json::to_string(&out).map_err(|e| e.to_string())?);
     } else {
         print_outcome(&out);
+    }
+    if let Some((file, handle)) = record {
+        let mut w = std::io::BufWriter::new(handle);
+        serde_json::to_writer(&mut w, sim.recording())
+            .map_err(|e| e.to_string())
+            .and_then(|()| std::io::Write::flush(&mut w).map_err(|e| e.to_string()))
+            .map_err(|e| format!("cannot write {file}: {e}"))?;
     }
     Ok(())
 }
