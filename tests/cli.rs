@@ -780,3 +780,29 @@ fn sim_keeps_its_outcome_when_the_recording_cannot_be_written() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("use a whole number from 0 to 18446744073709551615"), "{err}");
 }
+
+#[test]
+fn bench_search_says_when_the_scen_names_another_map_and_reports_no_speedup_without_queries() {
+    let dir = scratch("scen-other-map");
+    let grid = OccupancyGrid::from_picture(MAP).expect("map");
+    let (map, _, _) = write_files(&dir, &grid, 0);
+    let (w, h) = (grid.width(), grid.height());
+    let scen = dir.join("other.scen");
+    std::fs::write(&scen, format!("version 1\n0\tsomewhere-else.map\t{w}\t{h}\t0\t0\t5\t0\t5\n")).expect("scen");
+    let out = amrplan()
+        .args(["bench", "search", "--algo", "astar", "--map", &map, "--scen", scen.to_str().expect("utf-8")])
+        .output()
+        .expect("run");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("names the map 'somewhere-else.map'"), "{err}");
+    // No queries: totals are 0 (not -0) and the speed-ups are null (not 0).
+    std::fs::write(&scen, "version 1\n").expect("scen");
+    let out = amrplan()
+        .args(["bench", "search", "--algo", "astar,jps", "--map", &map, "--scen", scen.to_str().expect("utf-8")])
+        .output()
+        .expect("run");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!text.contains("-0") && text.contains("\"speedup_median\":null"), "{text}");
+}

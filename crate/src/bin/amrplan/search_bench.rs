@@ -53,7 +53,7 @@ rotating from query to query; the lines of all of them are printed, then one sum
 algorithm (with its \"algo\") and one comparison per algorithm against the first:
   {\"compare\":true,\"baseline\":B,\"algo\":A,\"queries\":N,\"speedup_median\":x,\"speedup_total\":y,
    \"expanded_mean\":e,\"baseline_expanded_mean\":eb,\"equal_cost\":n,\"both_found\":m}
-speedup_median: median of B's µs / median of A's µs; speedup_total: total over total; equal_cost:
+speedup_median: median of B's µs / median of A's µs; speedup_total: total over total (both null without queries); equal_cost:
 queries where both found a path at costs within 1e-6 (relative), out of both_found.
 
 Without risk options the map is searched as it is (obstacles only) and cost is the path length,
@@ -113,6 +113,17 @@ pub fn run(argv: &[String]) -> Result<(), String> {
         CostMap::uniform(&grid)
     };
     let map_name = std::path::Path::new(map_path).file_name().map_or(map_path.into(), |n| n.to_string_lossy());
+    // A query written for a map of another name (but the same size) may be for another map: said
+    // once on stderr, and run, since a copy or a renamed file is the usual reason.
+    if let Some(q) = queries
+        .iter()
+        .find(|q| std::path::Path::new(&q.map).file_name().is_some_and(|n| n.to_string_lossy() != map_name))
+    {
+        crate::out::errln!(
+            "warning: {scen_path} names the map '{}', not '{map_name}'; its queries run on {map_path} (same size)",
+            q.map
+        );
+    }
     let cfgs: Vec<SearchConfig> = algos
         .iter()
         .map(|&algorithm| SearchConfig {
@@ -193,7 +204,7 @@ pub fn run(argv: &[String]) -> Result<(), String> {
     let mut medians = Vec::with_capacity(n_algos);
     for (a, res) in results.iter().enumerate() {
         let mut times: Vec<f64> = res.iter().map(|r| r.0).collect();
-        let total = round2(times.iter().sum());
+        let total = round2(amrplan::geom::sum(times.iter().copied()));
         let med = median(&mut times);
         medians.push(med);
         let med = round2(med);
@@ -232,9 +243,11 @@ fn compare_line(
     other_median: f64,
 ) -> String {
     let n = base.len();
-    let total = |r: &[(f64, Option<f64>, usize)]| r.iter().map(|x| x.0).sum::<f64>();
-    let mean_expanded = |r: &[(f64, Option<f64>, usize)]| r.iter().map(|x| x.2 as f64).sum::<f64>() / n.max(1) as f64;
-    let ratio = |a: f64, b: f64| if b > 0.0 { round2(a / b) } else { 0.0 };
+    let total = |r: &[(f64, Option<f64>, usize)]| amrplan::geom::sum(r.iter().map(|x| x.0));
+    let mean_expanded =
+        |r: &[(f64, Option<f64>, usize)]| amrplan::geom::sum(r.iter().map(|x| x.2 as f64)) / n.max(1) as f64;
+    // No time to divide by (no queries): no speed-up to report, rather than a speed-up of 0.
+    let ratio = |a: f64, b: f64| if b > 0.0 { round2(a / b).to_string() } else { "null".to_string() };
     let (mut both, mut equal) = (0, 0);
     for (b, o) in base.iter().zip(other) {
         if let (Some(cb), Some(co)) = (b.1, o.1) {
