@@ -806,3 +806,17 @@ fn bench_search_says_when_the_scen_names_another_map_and_reports_no_speedup_with
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(!text.contains("-0") && text.contains("\"speedup_median\":null"), "{text}");
 }
+
+#[test]
+fn bench_prune_without_queries_prints_json_with_nulls() {
+    // It printed "time_ratio":NaN, which is no JSON.
+    let dir = scratch("prune-empty");
+    let grid = OccupancyGrid::from_picture(MAP).expect("map");
+    let (map, scen, _) = write_files(&dir, &grid, 0);
+    let out = amrplan().args(["bench", "prune", "--map", &map, "--scen", &scen]).output().expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).expect("utf-8");
+    let summary: serde_json::Value = serde_json::from_str(text.trim()).expect("the summary is JSON");
+    assert_eq!(summary["queries"], 0);
+    assert!(summary["time_ratio"].is_null() && summary["worst_length_ratio"].is_null(), "{summary}");
+}

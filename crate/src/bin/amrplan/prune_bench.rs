@@ -105,11 +105,18 @@ pub fn run(argv: &[String]) -> Result<(), String> {
     }
     let (m_off, m_on) = (median(&mut t_off), median(&mut t_on));
     let worst = ratios.iter().copied().fold(0.0f64, f64::max);
+    // Without a query (or a length to compare) there is no figure: null, never NaN, which is
+    // no JSON at all.
+    let shown = |v: f64, digits: usize, defined: bool| if defined { format!("{v:.digits$}") } else { "null".into() };
+    let (timed_any, measured_any) = (!t_off.is_empty(), !ratios.is_empty());
     let summary = format!(
-        r#"{{"summary":true,"queries":{},"median_off_micros":{m_off:.2},"median_on_micros":{m_on:.2},"time_ratio":{:.2},"median_length_ratio":{:.4},"worst_length_ratio":{worst:.4}}}"#,
+        r#"{{"summary":true,"queries":{},"median_off_micros":{},"median_on_micros":{},"time_ratio":{},"median_length_ratio":{},"worst_length_ratio":{}}}"#,
         t_off.len(),
-        if m_off > 0.0 { m_on / m_off } else { f64::NAN },
-        median(&mut ratios)
+        shown(m_off, 2, timed_any),
+        shown(m_on, 2, timed_any),
+        shown(if m_off > 0.0 { m_on / m_off } else { 0.0 }, 2, timed_any && m_off > 0.0),
+        shown(median(&mut ratios), 4, measured_any),
+        shown(worst, 4, measured_any),
     );
     if out::line(&mut stdout, &summary)? {
         out::flush(&mut stdout)?;
