@@ -1032,7 +1032,7 @@ impl Simulation {
             " (boxed in, or swaying between two ways round an obstacle)".to_string()
         };
         let message = format!(
-            "stuck: no progress towards G{} ({}, {}) for {} s, {left:.2} m of path left{why}",
+            "no progress towards G{} ({}, {}) for {} s, {left:.2} m of path left{why}",
             index + 1,
             goal.cell.x,
             goal.cell.y,
