@@ -661,3 +661,24 @@ fn misspelled_keys_of_a_scenarios_sim_block_and_obstacles_are_named_not_dropped(
     let ok = r#", "dynamic_obstacles": [{"start_m": [0.1, 0.1], "radius_m": 0.1, "stop_s": 3}], "unknown_obstacles": [{"rect": [2, 0, 1, 1], "cells": [[3, 2]]}]"#;
     assert!(scenario(ok).is_ok(), "{:?}", scenario(ok).err());
 }
+
+#[test]
+fn a_scenario_is_held_to_the_ranges_the_command_line_and_the_page_use() {
+    // "sim.dt_s" took any positive step (1e-9 s: a mission of billions of ticks) while `--dt`
+    // refuses below 0.1 ms; a scenario's moving obstacle could go at any speed while the page
+    // refuses above 50 m/s.
+    let setup = |extra: &str| {
+        let map = vec![".".repeat(40); 16].join("\\n");
+        let text = format!(r#"{{"map": "{map}", "start": [8, 8], "goals": [[30, 8]]{extra}}}"#);
+        SimSetup::from_scenario(&parse_scenario(&text).unwrap()).and_then(|s| Simulation::new(&s).map(|_| ()))
+    };
+    assert!(setup("").is_ok());
+    let err = setup(r#", "sim": {"dt_s": 1e-9}"#).unwrap_err().to_string();
+    assert!(err.contains("dt_s") && err.contains("0.0001 to 10"), "{err}");
+    assert!(setup(r#", "sim": {"dt_s": 0.0001}"#).is_ok());
+    let fast = r#", "dynamic_obstacles": [{"start_m": [0.2, 0.0], "velocity_mps": [30.0, 40.1], "radius_m": 0.01}]"#;
+    let err = setup(fast).unwrap_err().to_string();
+    assert!(err.contains("moving obstacle 1") && err.contains("50 m/s"), "{err}");
+    let ok = r#", "dynamic_obstacles": [{"start_m": [0.2, 0.0], "velocity_mps": [30.0, 40.0], "radius_m": 0.01}]"#;
+    assert!(setup(ok).is_ok(), "{:?}", setup(ok).err());
+}

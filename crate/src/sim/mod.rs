@@ -276,8 +276,11 @@ impl SimConfig {
     /// Checks every setting (and every stage's own configuration).
     pub fn validate(&self) -> Result<(), SimError> {
         let cfg = |name, hint| Err(SimError::Config { name, hint });
-        if !(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 10.0) {
-            return cfg("dt_s", "a positive time step in seconds (at most 10)");
+        // The range `amrplan sim --dt` takes: a step below 0.1 ms turns a mission into billions
+        // of ticks.
+        let step = crate::limits::SIM_STEP_S;
+        if !(self.dt_s.is_finite() && self.dt_s >= step.min && self.dt_s <= step.max) {
+            return cfg("dt_s", "a time step from 0.0001 to 10 seconds");
         }
         let pos = |v: f64| v.is_finite() && v > 0.0;
         if !pos(self.local_window_m) {

@@ -94,7 +94,9 @@ impl MovingObstacle {
     }
 
     fn is_valid(&self) -> bool {
+        let [vx, vy] = self.velocity_mps;
         self.start_m.iter().chain(&self.velocity_mps).all(|v| v.is_finite())
+            && vx.hypot(vy) <= MAX_OBSTACLE_SPEED_MPS
             && self.radius_m.is_finite()
             && self.radius_m >= 0.0
             && self.start_s.is_finite()
@@ -147,19 +149,27 @@ pub struct World {
     time_s: f64,
 }
 
+/// The fastest a moving obstacle may go, in scenario files and on the page alike (a fast car;
+/// anything faster crosses a map between two ticks).
+///
+/// # Units
+/// Metres per second.
+pub const MAX_OBSTACLE_SPEED_MPS: f64 = 50.0;
+
 /// Why a world could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum WorldError {
     /// A moving obstacle with a NaN, infinite or negative number.
     #[error(
-        "moving obstacle {index} has a non-finite position/velocity/time or a negative radius; fix it in the scenario"
+        "moving obstacle {} (of dynamic_obstacles, from 1) has a non-finite position/velocity/time, a negative radius or a speed over {MAX_OBSTACLE_SPEED_MPS} m/s; fix it in the scenario",
+        .index + 1
     )]
     BadMovingObstacle {
         /// 0-based index in the scenario's list.
         index: usize,
     },
     /// An unknown obstacle with a non-finite appearance time.
-    #[error("unknown obstacle {index} has appear_s = {value}; give a finite time in seconds")]
+    #[error("unknown obstacle {} (of unknown_obstacles, from 1) has appear_s = {value}; give a finite time in seconds", .index + 1)]
     BadAppearTime {
         /// 0-based index in the scenario's list.
         index: usize,

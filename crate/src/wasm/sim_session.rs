@@ -44,12 +44,8 @@ pub fn ros_map_as_text(yaml: &str, pgm_bytes: &[u8]) -> Result<JsValue, JsError>
 /// Seconds.
 const APPEAR_AFTER_S: f64 = 1e-9;
 
-/// The fastest moving obstacle the page places (a fast car; anything faster crosses a map between
-/// two ticks).
-///
-/// # Units
-/// Metres per second.
-pub const MAX_OBSTACLE_SPEED_MPS: f64 = 50.0;
+/// The fastest moving obstacle the page places: the core's limit for every moving obstacle.
+pub use crate::sim::world::MAX_OBSTACLE_SPEED_MPS;
 
 /// Values per state in [`SimSession::states_from`]: t, x, y, θ, v, ω, V_L, V_R, clearance.
 pub const SIM_STATE_STRIDE: usize = 9;
