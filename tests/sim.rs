@@ -681,4 +681,8 @@ fn a_scenario_is_held_to_the_ranges_the_command_line_and_the_page_use() {
     assert!(err.contains("moving obstacle 1") && err.contains("50 m/s"), "{err}");
     let ok = r#", "dynamic_obstacles": [{"start_m": [0.2, 0.0], "velocity_mps": [30.0, 40.0], "radius_m": 0.01}]"#;
     assert!(setup(ok).is_ok(), "{:?}", setup(ok).err());
+    // An origin so far out that every cell's world coordinates round to the same number.
+    let err = setup(r#", "origin_m": [1e308, 0]"#).unwrap_err().to_string();
+    assert!(err.contains("origin_m") && err.contains("out of range"), "{err}");
+    assert!(setup(r#", "origin_m": [-1000000, 1000000]"#).is_ok());
 }

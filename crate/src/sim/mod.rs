@@ -415,11 +415,27 @@ impl SimSetup {
         let res = s.resolution_m.unwrap_or(DEFAULT_RESOLUTION_M);
         let mut frame = GridFrame::new(res, map.height());
         if let Some([x, y]) = s.origin_m {
+            // Within a thousand kilometres: beyond, a 5 cm cell is lost in the rounding of its
+            // world coordinates (at 1e308 every cell had the same), and the footprint checks with it.
+            if !(x.abs() <= MAX_ORIGIN_M && y.abs() <= MAX_ORIGIN_M) {
+                let message = format!(
+                    "[{}, {}] is out of range: give coordinates within ±{MAX_ORIGIN_M} m",
+                    crate::geom::ShownNumber(x),
+                    crate::geom::ShownNumber(y)
+                );
+                return Err(SimError::Settings { what: "origin_m", message });
+            }
             frame.origin = Point::new(x, y);
         }
         Ok(Self { map, frame, start, goals: s.goals.clone(), unknown, moving, config })
     }
 }
+
+/// The farthest a scenario's map origin may lie from the world's, in x and in y.
+///
+/// # Units
+/// Metres.
+pub const MAX_ORIGIN_M: f64 = 1e6;
 
 /// A scenario list entry that does not read, with its list and 1-based position.
 fn in_list(what: &'static str, index: usize, e: SettingsError) -> SimError {
