@@ -45,6 +45,15 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// A scratch directory holding `m.map` with `text`; returns the directory and the map's path.
+fn map_file(name: &str, text: &str) -> (PathBuf, String) {
+    let dir = scratch(name);
+    let map = dir.join("m.map");
+    std::fs::write(&map, text).expect("write map");
+    let path = map.to_str().expect("utf-8 path").to_string();
+    (dir, path)
+}
+
 fn lcg(s: &mut u64) -> u64 {
     *s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
     *s >> 33
@@ -669,10 +678,8 @@ fn bench_plan_runs_the_chosen_search_and_refuses_an_unknown_one() {
 fn a_route_that_starts_at_its_goal_reports_zeros_not_negative_zeros() {
     // The standard library's float sum starts from −0, so an empty sum (the length of a
     // one-point path, its turns, its cost) printed as "-0.00" and went into the JSON as -0.0.
-    let dir = scratch("zero-route");
-    let map = dir.join("one.map");
-    std::fs::write(&map, "type octile\nheight 1\nwidth 1\nmap\n.\n").expect("write map");
-    let map = map.to_str().expect("utf-8 path");
+    let (_, map) = map_file("zero-route", "type octile\nheight 1\nwidth 1\nmap\n.\n");
+    let map = map.as_str();
     for json in [false, true] {
         let mut cmd = amrplan();
         cmd.args(["plan", "--map", map, "--start", "0,0", "--goal", "0,0"]);
@@ -730,10 +737,8 @@ fn table1_runs_from_any_directory() {
 #[test]
 fn settings_that_are_json_but_not_an_object_are_named_as_such() {
     // It was taken for a file name: "cannot read '[1,2]'".
-    let dir = scratch("settings-kind");
-    let map = dir.join("m.map");
-    std::fs::write(&map, "type octile\nheight 2\nwidth 4\nmap\n....\n....\n").expect("map");
-    let map = map.to_str().expect("utf-8 path");
+    let (dir, map) = map_file("settings-kind", "type octile\nheight 2\nwidth 4\nmap\n....\n....\n");
+    let map = map.as_str();
     for v in ["[1, 2]", "42", "\"risk\"", "null"] {
         let out = amrplan()
             .args(["plan", "--map", map, "--start", "0,0", "--goal", "3,1", "--settings", v])
