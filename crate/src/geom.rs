@@ -153,7 +153,8 @@ pub fn polyline_length(points: &[Vec2]) -> f64 {
 
 /// The sum of `values` from +0. The standard library's float sum starts from −0 (so that a sum
 /// of negative zeros stays one), which makes the length of a one-point path −0 and prints it
-/// as "-0.00"; for any other input the two are equal, bit for bit.
+/// as "-0.00". The two differ only when there is no term or every term is −0; otherwise they are
+/// equal, bit for bit.
 pub fn sum(values: impl IntoIterator<Item = f64>) -> f64 {
     values.into_iter().fold(0.0, |a, b| a + b)
 }
