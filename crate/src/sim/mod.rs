@@ -1003,6 +1003,9 @@ impl Simulation {
             if left < self.progress_left_m - self.cfg.stall_progress_m {
                 (self.progress_left_m, self.progress_at_s) = (left, self.time_s);
             }
+        } else {
+            // Waiting for a path to open is `unreachable_patience_s`'s to judge, not a stall.
+            self.progress_at_s = self.time_s;
         }
         if self.status == Status::Running
             && self.cfg.stall_timeout_s > 0.0
