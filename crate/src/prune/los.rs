@@ -491,17 +491,11 @@ mod tests {
 
     #[test]
     fn long_paths_whose_first_pass_is_walked_in_halves_equal_the_reference() {
-        use crate::prune::test_maps::{Rng, serpentine_map};
-        use crate::search::{SearchConfig, find_path};
+        use crate::prune::test_maps::{Rng, serpentine_route};
         let mut rng = Rng(0xf1e4_0002);
         let mut long = 0;
         for round in 0..16 {
-            let map = serpentine_map(&mut rng, 160, 160);
-            let (Some(a), Some(b)) = (map.nearest_free(Cell::new(0, 0)), map.nearest_free(Cell::new(0, 159))) else {
-                continue;
-            };
-            let Ok(found) = find_path(&map, a, b, &SearchConfig::default()) else { continue };
-            let path = found.path.cells;
+            let Some((map, path)) = serpentine_route(&mut rng) else { continue };
             let cfg = PruneConfig { keep_outer_cost: round % 2 == 0, ..PruneConfig::default() };
             let corner = [CornerRule::NoCutting, CornerRule::CutIfOneFree, CornerRule::Always][round % 3];
             let want = fixpoint_reference(&map, &path, corner, &cfg);

@@ -268,6 +268,15 @@ pub(crate) mod test_maps {
         CostMap::build(&grid, &field, &cfg).unwrap()
     }
 
+    /// A 160² [`serpentine_map`] and the risk-aware A* path from its top-left to its bottom-left
+    /// corner (a long, bending route), when the posts leave one.
+    pub fn serpentine_route(rng: &mut Rng) -> Option<(CostMap, Vec<Cell>)> {
+        let map = serpentine_map(rng, 160, 160);
+        let (a, b) = (map.nearest_free(Cell::new(0, 0))?, map.nearest_free(Cell::new(0, 159))?);
+        let cells = find_path(&map, a, b, &SearchConfig::default()).ok()?.path.cells;
+        Some((map, cells))
+    }
+
     /// The risk-aware A* path between two random free cells, when there is one.
     pub fn random_path(rng: &mut Rng, map: &CostMap) -> Option<Vec<Cell>> {
         let mut pick = || {

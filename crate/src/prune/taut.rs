@@ -994,17 +994,11 @@ mod tests {
     /// reference.
     #[test]
     fn routes_swept_in_two_halves_keep_the_guarantees() {
-        use crate::prune::test_maps::{Rng, serpentine_map};
-        use crate::search::{SearchConfig, find_path};
+        use crate::prune::test_maps::{Rng, serpentine_route};
         let mut rng = Rng(0x5e7e_4a11);
         let (mut long, mut worst) = (0, 1.0f64);
         for round in 0..8 {
-            let map = serpentine_map(&mut rng, 160, 160);
-            let (Some(a), Some(b)) = (map.nearest_free(Cell::new(0, 0)), map.nearest_free(Cell::new(0, 159))) else {
-                continue;
-            };
-            let Ok(found) = find_path(&map, a, b, &SearchConfig::default()) else { continue };
-            let cells = found.path.cells;
+            let Some((map, cells)) = serpentine_route(&mut rng) else { continue };
             if cells.len() < SPLIT_SWEEP_VERTICES {
                 continue;
             }
